@@ -1,0 +1,33 @@
+cmake_minimum_required(VERSION 3.10)
+project(nifti_msgs)
+
+find_package(catkin REQUIRED COMPONENTS
+  message_generation std_msgs geometry_msgs nav_msgs sensor_msgs diagnostic_msgs actionlib_msgs)
+
+add_message_files(FILES
+  BearingDetection.msg
+  BearingDetectionArray.msg
+  GraphEdge.msg
+  GraphNode.msg
+  LocalizedObject.msg
+  LocalizedObjectArray.msg
+  OperatorTurn.msg
+  Plan.msg
+  PlanStep.msg
+  RegionLabelMap.msg
+  RobotTurn.msg
+  TaskRequest.msg
+  TopologicalGraph.msg)
+add_service_files(FILES
+  GetPlannerStatus.srv
+  InterruptTask.srv
+  PostTask.srv
+  QueryKnowledge.srv)
+add_action_files(FILES
+  GotoNode.action)
+
+generate_messages(DEPENDENCIES
+  std_msgs geometry_msgs nav_msgs sensor_msgs diagnostic_msgs actionlib_msgs)
+
+catkin_package(CATKIN_DEPENDS
+  message_runtime std_msgs geometry_msgs nav_msgs sensor_msgs diagnostic_msgs actionlib_msgs)
