@@ -7,6 +7,7 @@ find_package(catkin REQUIRED COMPONENTS
 add_message_files(FILES
   BearingDetection.msg
   BearingDetectionArray.msg
+  Collision.msg
   GraphEdge.msg
   GraphNode.msg
   LocalizedObject.msg
