@@ -178,7 +178,8 @@ do_demo() {
   enter_workspace
   local args=()
   [ -n "$WORLD" ] && args+=("world:=$WORLD")
-  log "demo: roslaunch launch/demo.launch ${args[*]:-} (headless)"
+  log "demo: roslaunch launch/demo.launch ${args[*]:-} (headless); it runs these nodes:"
+  roslaunch --nodes "$ROOT/launch/demo.launch" "${args[@]}" | sed 's/^/[catkin_ws_setup]   /'
   if [ -n "$DURATION" ]; then
     local rc=0
     timeout --signal=INT --kill-after=20 "$DURATION" roslaunch "$ROOT/launch/demo.launch" "${args[@]}" || rc=$?

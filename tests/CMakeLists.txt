@@ -6,6 +6,8 @@ set(CMAKE_CXX_STANDARD_REQUIRED ON)
 
 find_package(catkin REQUIRED COMPONENTS roscpp nodelet pluginlib nifti_msgs)
 
+catkin_python_setup()
+
 catkin_package()
 
 include_directories(include ${catkin_INCLUDE_DIRS})
@@ -27,4 +29,5 @@ if(CATKIN_ENABLE_TESTING)
   catkin_add_gtest(${PROJECT_NAME}_graph_check_test gtest/graph_check_test.cpp)
   target_link_libraries(${PROJECT_NAME}_graph_check_test ${PROJECT_NAME}_graph_check ${catkin_LIBRARIES})
   add_rostest(integration/smoke.test DEPENDENCIES ${PROJECT_NAME}_nodelets)
+  add_rostest(integration/ground_truth_isolation.test)
 endif()

@@ -13,6 +13,7 @@
   <depend>pluginlib</depend>
   <depend>nifti_msgs</depend>
   <exec_depend>rospy</exec_depend>
+  <exec_depend>nifti_sim</exec_depend>
   <test_depend>rostest</test_depend>
   <test_depend>gtest</test_depend>
 

@@ -1,0 +1,20 @@
+<!-- The default mission, headless: `bash catkin_ws_setup.sh demo` runs this file.
+     What exists so far: the simulator (tunnel_accident) and a scripted waypoint tour of the tunnel that
+     passes behind two crashed cars and enters the first side room. SLAM, topological segmentation,
+     vision, the planner and dialogue join this file as their packages land. -->
+<launch>
+  <arg name="world" default="tunnel_accident"/>
+  <arg name="rate" default="1.0"/>
+  <arg name="rviz" default="false"/>
+
+  <include file="$(dirname)/sim.launch">
+    <arg name="world" value="$(arg world)"/>
+    <arg name="rate" value="$(arg rate)"/>
+    <arg name="rviz" value="$(arg rviz)"/>
+  </include>
+
+  <!-- Waypoints in the odom frame (the robot's start pose); tuned for tunnel_accident. -->
+  <node pkg="nifti_sim" type="teleop.py" name="waypoint_tour" output="screen">
+    <rosparam param="waypoints">[[6.0, 0.0], [6.0, 3.5], [18.0, 3.5], [6.0, 3.5], [4.5, 6.0], [4.5, 12.0]]</rosparam>
+  </node>
+</launch>

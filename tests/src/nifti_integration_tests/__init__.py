@@ -1,0 +1,1 @@
+"""ROS-free helpers of the cross-package integration tests."""
