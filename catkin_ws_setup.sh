@@ -164,7 +164,7 @@ run_catkin_tests() {
 
 do_test() {
   rm -rf "$RESULTS_DIR"
-  build_workspace tests
+  build_workspace all tests
   enter_workspace
   local failures=0
   run_pytest || failures=$((failures + 1))
