@@ -23,7 +23,8 @@ add_service_files(FILES
   GetPlannerStatus.srv
   InterruptTask.srv
   PostTask.srv
-  QueryKnowledge.srv)
+  QueryKnowledge.srv
+  SaveMap.srv)
 add_action_files(FILES
   GotoNode.action)
 

@@ -1,0 +1,1 @@
+"""ROS-free helpers of nifti_slam: SLAM evaluation metrics."""

@@ -1,0 +1,368 @@
+#include "nifti_slam/rbpf_slam.h"
+
+#include <mrpt/config/CConfigFileMemory.h>
+#include <mrpt/maps/CMultiMetricMap.h>
+#include <mrpt/maps/COccupancyGridMap2D.h>
+#include <mrpt/obs/CActionCollection.h>
+#include <mrpt/obs/CActionRobotMovement2D.h>
+#include <mrpt/obs/CObservation2DRangeScan.h>
+#include <mrpt/obs/CSensoryFrame.h>
+#include <mrpt/poses/CPose2D.h>
+#include <mrpt/poses/CPose3DPDFParticles.h>
+#include <mrpt/random.h>
+#include <mrpt/slam/CMetricMapBuilderRBPF.h>
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <opencv2/imgcodecs.hpp>
+#include <sstream>
+#include <stdexcept>
+
+namespace nifti_slam {
+
+Pose2D compose(const Pose2D& a, const Pose2D& b) {
+  const double c = std::cos(a.yaw), s = std::sin(a.yaw);
+  return {a.x + c * b.x - s * b.y, a.y + s * b.x + c * b.y, std::atan2(std::sin(a.yaw + b.yaw), std::cos(a.yaw + b.yaw))};
+}
+
+Pose2D inverse(const Pose2D& p) {
+  const double c = std::cos(p.yaw), s = std::sin(p.yaw);
+  return {-c * p.x - s * p.y, s * p.x - c * p.y, -p.yaw};
+}
+
+std::string RbpfOptions::validate() const {
+  std::ostringstream err;
+  if (particles < 1) err << "particles must be >= 1; ";
+  if (pf_algorithm < 0 || pf_algorithm > 3) err << "pf_algorithm must be 0..3; ";
+  if (resampling_method < 0 || resampling_method > 3) err << "resampling_method must be 0..3; ";
+  if (!(resample_ess_threshold >= 0.0 && resample_ess_threshold <= 1.0)) err << "resample_ess_threshold must be in [0, 1]; ";
+  if (!(linear_update >= 0.0) || !(angular_update >= 0.0)) err << "linear/angular update thresholds must be >= 0; ";
+  if (!(resolution > 0.0)) err << "resolution must be > 0; ";
+  if (!(initial_half_size > resolution)) err << "initial_half_size must exceed the resolution; ";
+  if (!(max_insertion_range > 0.0)) err << "max_insertion_range must be > 0; ";
+  if (!(max_occupancy_update_certainty > 0.5 && max_occupancy_update_certainty < 1.0)) {
+    err << "max_occupancy_update_certainty must be in (0.5, 1); ";
+  }
+  if (!(likelihood_std_hit > 0.0)) err << "likelihood_std_hit must be > 0; ";
+  if (likelihood_decimation < 1) err << "likelihood_decimation must be >= 1; ";
+  for (double a : motion_alphas) {
+    if (!(a >= 0.0)) err << "motion_alphas must be >= 0; ";
+  }
+  if (!(laser_std > 0.0)) err << "laser_std must be > 0; ";
+  return err.str();
+}
+
+std::string RbpfOptions::toIni() const {
+  std::ostringstream ini;
+  ini << "[SLAM]\n"
+      // Gating is done by RbpfSlam itself; MRPT localizes and inserts on every call it gets.
+      << "insertionLinDistance=0\ninsertionAngDistance_deg=0\n"
+      << "localizeLinDistance=0\nlocalizeAngDistance_deg=0\n"
+      << "PF_algorithm=" << pf_algorithm << "\nadaptiveSampleSize=0\n"
+      << "resamplingMethod=" << resampling_method << "\nsampleSize=" << particles << "\n"
+      << "BETA=" << resample_ess_threshold << "\n"
+      << "occupancyGrid_count=1\nlikelihoodMapSelection=-1\npfOptimalProposal_mapSelection=0\n"
+      << "pfAuxFilterOptimal_MaximumSearchSamples=250\n"
+      << "ICP_algorithm=0\nmaxIterations=" << icp_max_iterations << "\nthresholdDist=" << icp_threshold_dist
+      << "\nthresholdAng_DEG=" << icp_threshold_ang_deg << "\nALFA=" << icp_alpha
+      << "\nsmallestThresholdDist=" << icp_smallest_threshold_dist << "\nonlyClosestCorrespondences=1\n"
+      << "ICPGlobalAlign_MinQuality=" << icp_min_quality << "\n"
+      << "[SLAM_occupancyGrid_00_creationOpts]\n"
+      << "resolution=" << resolution << "\nmin_x=" << -initial_half_size << "\nmax_x=" << initial_half_size
+      << "\nmin_y=" << -initial_half_size << "\nmax_y=" << initial_half_size << "\n"
+      << "[SLAM_occupancyGrid_00_insertOpts]\n"
+      << "maxDistanceInsertion=" << max_insertion_range
+      << "\nmaxOccupancyUpdateCertainty=" << max_occupancy_update_certainty
+      << "\nconsiderInvalidRangesAsFreeSpace=" << (no_return_as_free ? 1 : 0)
+      << "\nwideningBeamsWithDistance=0\nminLaserScanNoiseStd=0.001\n"
+      << "[SLAM_occupancyGrid_00_likelihoodOpts]\n"
+      << "likelihoodMethod=" << likelihood_method << "\nLF_decimation=" << likelihood_decimation
+      << "\nLF_stdHit=" << likelihood_std_hit << "\nLF_maxCorrsDistance=" << likelihood_max_corr_distance
+      << "\nLF_zHit=0.999\nLF_zRandom=0.001\nLF_maxRange=" << max_insertion_range
+      << "\nLF_alternateAverageMethod=0\nenableLikelihoodCache=1\n";
+  return ini.str();
+}
+
+namespace {
+
+struct OptionField {
+  const char* name;
+  double* (*real)(RbpfOptions&);
+  int* (*integer)(RbpfOptions&);
+};
+
+#define NIFTI_REAL(field) {#field, [](RbpfOptions& o) { return &o.field; }, nullptr}
+#define NIFTI_INT(field) {#field, nullptr, [](RbpfOptions& o) { return &o.field; }}
+const OptionField kOptionFields[] = {
+    NIFTI_INT(particles),
+    NIFTI_INT(pf_algorithm),
+    NIFTI_INT(resampling_method),
+    NIFTI_REAL(resample_ess_threshold),
+    NIFTI_REAL(linear_update),
+    NIFTI_REAL(angular_update),
+    NIFTI_REAL(temporal_update),
+    NIFTI_REAL(resolution),
+    NIFTI_REAL(initial_half_size),
+    NIFTI_REAL(max_insertion_range),
+    NIFTI_REAL(max_occupancy_update_certainty),
+    NIFTI_INT(likelihood_method),
+    NIFTI_REAL(likelihood_std_hit),
+    NIFTI_REAL(likelihood_max_corr_distance),
+    NIFTI_INT(likelihood_decimation),
+    NIFTI_INT(icp_max_iterations),
+    NIFTI_REAL(icp_threshold_dist),
+    NIFTI_REAL(icp_threshold_ang_deg),
+    NIFTI_REAL(icp_alpha),
+    NIFTI_REAL(icp_smallest_threshold_dist),
+    NIFTI_REAL(icp_min_quality),
+    {"motion_alpha1", [](RbpfOptions& o) { return &o.motion_alphas[0]; }, nullptr},
+    {"motion_alpha2", [](RbpfOptions& o) { return &o.motion_alphas[1]; }, nullptr},
+    {"motion_alpha3", [](RbpfOptions& o) { return &o.motion_alphas[2]; }, nullptr},
+    {"motion_alpha4", [](RbpfOptions& o) { return &o.motion_alphas[3]; }, nullptr},
+    NIFTI_REAL(motion_min_std_xy),
+    NIFTI_REAL(motion_min_std_yaw_deg),
+    NIFTI_REAL(laser_std),
+};
+#undef NIFTI_REAL
+#undef NIFTI_INT
+
+}  // namespace
+
+std::vector<std::pair<std::string, double>> optionValues(const RbpfOptions& options) {
+  RbpfOptions copy = options;
+  std::vector<std::pair<std::string, double>> out;
+  for (const auto& f : kOptionFields) {
+    out.emplace_back(f.name, f.real ? *f.real(copy) : static_cast<double>(*f.integer(copy)));
+  }
+  out.emplace_back("no_return_as_free", options.no_return_as_free ? 1.0 : 0.0);
+  out.emplace_back("seed", options.seed);
+  return out;
+}
+
+std::string setOption(RbpfOptions& options, const std::string& name, double value) {
+  if (!std::isfinite(value)) return name + ": value must be finite";
+  if (name == "no_return_as_free") {
+    options.no_return_as_free = value != 0.0;
+    return {};
+  }
+  if (name == "seed") {
+    if (value < 0) return "seed must be >= 0";
+    options.seed = static_cast<unsigned int>(value);
+    return {};
+  }
+  for (const auto& f : kOptionFields) {
+    if (name != f.name) continue;
+    if (f.real) {
+      *f.real(options) = value;
+    } else {
+      if (value != std::floor(value)) return name + ": expected an integer";
+      *f.integer(options) = static_cast<int>(value);
+    }
+    return {};
+  }
+  return "unknown option '" + name + "'";
+}
+
+struct RbpfSlam::Impl {
+  RbpfOptions options;
+  mrpt::slam::CMetricMapBuilderRBPF::TConstructionOptions construction;
+  mrpt::obs::CActionRobotMovement2D::TMotionModelOptions motion;
+  std::unique_ptr<mrpt::slam::CMetricMapBuilderRBPF> builder;
+  bool started = false;
+  Pose2D last_update_odometry, last_odometry;
+  double last_stamp = 0.0;
+  std::vector<std::pair<double, Pose2D>> update_log;  // (stamp, odometry) of every filter update
+
+  void start() {
+    mrpt::random::getRandomGenerator().randomize(options.seed);
+    builder = std::make_unique<mrpt::slam::CMetricMapBuilderRBPF>(construction);
+    builder->setVerbosityLevel(mrpt::system::LVL_ERROR);
+    builder->initialize();
+    started = false;
+    update_log.clear();
+  }
+
+  Pose2D bestUpdatePose() const {
+    mrpt::poses::CPose3DPDFParticles pdf;
+    builder->mapPDF.getEstimatedPosePDF(pdf);
+    const auto mean = pdf.getMeanVal();
+    return {mean.x(), mean.y(), mean.yaw()};
+  }
+};
+
+RbpfSlam::RbpfSlam(const RbpfOptions& options) : impl_(std::make_unique<Impl>()) {
+  const std::string problem = options.validate();
+  if (!problem.empty()) throw std::invalid_argument("RBPF options: " + problem);
+  impl_->options = options;
+  mrpt::config::CConfigFileMemory ini(options.toIni());
+  impl_->construction.loadFromConfigFile(ini, "SLAM");
+  impl_->construction.verbosity_level = mrpt::system::LVL_ERROR;
+  auto& m = impl_->motion;
+  m.modelSelection = mrpt::obs::CActionRobotMovement2D::mmGaussian;
+  m.gaussianModel.a1 = static_cast<float>(options.motion_alphas[0]);
+  m.gaussianModel.a2 = static_cast<float>(options.motion_alphas[1]);
+  m.gaussianModel.a3 = static_cast<float>(options.motion_alphas[2]);
+  m.gaussianModel.a4 = static_cast<float>(options.motion_alphas[3]);
+  m.gaussianModel.minStdXY = static_cast<float>(options.motion_min_std_xy);
+  m.gaussianModel.minStdPHI = static_cast<float>(options.motion_min_std_yaw_deg * M_PI / 180.0);
+  impl_->start();
+}
+
+RbpfSlam::~RbpfSlam() = default;
+
+void RbpfSlam::reset() { impl_->start(); }
+
+bool RbpfSlam::addScan(const Pose2D& odometry, const LaserScan& scan, double stamp) {
+  if (scan.ranges.size() < 2) throw std::invalid_argument("a scan needs at least two beams");
+  if (!(scan.angle_increment > 0.0)) throw std::invalid_argument("scan angle_increment must be > 0");
+  Impl& d = *impl_;
+  d.last_odometry = odometry;
+  d.last_stamp = stamp;
+  const Pose2D increment = compose(inverse(d.last_update_odometry), odometry);
+  const bool moved = std::hypot(increment.x, increment.y) >= d.options.linear_update ||
+                     std::fabs(increment.yaw) >= d.options.angular_update;
+  const bool timed_out = d.options.temporal_update > 0.0 && !d.update_log.empty() &&
+                         stamp - d.update_log.back().first >= d.options.temporal_update;
+  if (d.started && !moved && !timed_out) return false;
+
+  mrpt::obs::CActionRobotMovement2D action;
+  action.computeFromOdometry(mrpt::poses::CPose2D(increment.x, increment.y, increment.yaw), d.motion);
+  action.timestamp = mrpt::Clock::fromDouble(stamp);
+  mrpt::obs::CActionCollection actions;
+  actions.insert(action);
+
+  auto obs = std::make_shared<mrpt::obs::CObservation2DRangeScan>();
+  const size_t n = scan.ranges.size();
+  obs->aperture = static_cast<float>(scan.angle_increment * (n - 1));
+  obs->rightToLeft = true;
+  obs->maxRange = static_cast<float>(scan.range_max);
+  obs->stdError = static_cast<float>(d.options.laser_std);
+  obs->timestamp = mrpt::Clock::fromDouble(stamp);
+  // MRPT scans are symmetric about the sensor's x axis: fold the scan's centre angle into the mount.
+  const double centre = scan.angle_min + 0.5 * obs->aperture;
+  obs->sensorPose = mrpt::poses::CPose3D(scan.sensor_pose.x, scan.sensor_pose.y, scan.sensor_height,
+                                         scan.sensor_pose.yaw + centre, 0.0, 0.0);
+  obs->resizeScan(n);
+  for (size_t i = 0; i < n; ++i) {
+    const float r = scan.ranges[i];
+    const bool valid = std::isfinite(r) && r > 0.0f && r < scan.range_max;
+    obs->setScanRange(i, valid ? r : static_cast<float>(scan.range_max));
+    obs->setScanRangeValidity(i, valid);
+  }
+  mrpt::obs::CSensoryFrame frame;
+  frame.insert(obs);
+
+  d.builder->processActionObservation(actions, frame);
+  d.started = true;
+  d.last_update_odometry = odometry;
+  d.update_log.emplace_back(stamp, odometry);
+  return true;
+}
+
+size_t RbpfSlam::updates() const { return impl_->update_log.size(); }
+
+PoseWithCovariance RbpfSlam::currentPose() const {
+  const Impl& d = *impl_;
+  mrpt::poses::CPose3DPDFParticles pdf;
+  d.builder->mapPDF.getEstimatedPosePDF(pdf);
+  const auto [cov, mean] = pdf.getCovarianceAndMean();
+  PoseWithCovariance out;
+  const Pose2D since = compose(inverse(d.last_update_odometry), d.last_odometry);
+  out.pose = compose({mean.x(), mean.y(), mean.yaw()}, since);
+  const int idx[3] = {0, 1, 3};  // x, y, yaw in MRPT's 6-D (x y z yaw pitch roll)
+  for (int r = 0; r < 3; ++r) {
+    for (int c = 0; c < 3; ++c) out.covariance[r * 3 + c] = cov(idx[r], idx[c]);
+  }
+  return out;
+}
+
+Pose2D RbpfSlam::mapToOdom() const {
+  return compose(currentPose().pose, inverse(impl_->last_odometry));
+}
+
+std::vector<Pose2D> RbpfSlam::particles() const {
+  mrpt::poses::CPose3DPDFParticles pdf;
+  impl_->builder->mapPDF.getEstimatedPosePDF(pdf);
+  std::vector<Pose2D> out;
+  out.reserve(pdf.m_particles.size());
+  for (const auto& p : pdf.m_particles) out.push_back({p.d.x, p.d.y, p.d.yaw});
+  return out;
+}
+
+double RbpfSlam::effectiveSampleSize() const { return impl_->builder->mapPDF.ESS(); }
+
+OccupancyGrid RbpfSlam::map() const {
+  OccupancyGrid out;
+  const auto* metric = impl_->builder->getCurrentlyBuiltMetricMap();
+  const auto grid = metric->mapByClass<mrpt::maps::COccupancyGridMap2D>();
+  if (!grid) return out;
+  out.width = static_cast<int>(grid->getSizeX());
+  out.height = static_cast<int>(grid->getSizeY());
+  out.resolution = grid->getResolution();
+  out.origin_x = grid->getXMin();
+  out.origin_y = grid->getYMin();
+  out.data.resize(static_cast<size_t>(out.width) * out.height);
+  for (int y = 0; y < out.height; ++y) {
+    for (int x = 0; x < out.width; ++x) {
+      const float free_probability = grid->getCell(x, y);
+      std::int8_t v = -1;
+      if (std::fabs(free_probability - 0.5f) > 0.01f) {
+        v = static_cast<std::int8_t>(std::lround((1.0f - free_probability) * 100.0f));
+      }
+      out.data[static_cast<size_t>(y) * out.width + x] = v;
+    }
+  }
+  return out;
+}
+
+std::vector<RbpfSlam::PathPoint> RbpfSlam::bestPath() const {
+  const Impl& d = *impl_;
+  size_t best = 0;
+  for (size_t i = 1; i < d.builder->mapPDF.particlesCount(); ++i) {
+    if (d.builder->mapPDF.getW(i) > d.builder->mapPDF.getW(best)) best = i;
+  }
+  std::deque<mrpt::math::TPose3D> path;
+  d.builder->mapPDF.getPath(best, path);
+  // The particle path holds the initial pose plus one pose per filter update after the first.
+  std::vector<PathPoint> out;
+  const size_t offset = path.size() >= d.update_log.size() ? path.size() - d.update_log.size() : 0;
+  for (size_t i = 0; i < d.update_log.size() && i + offset < path.size(); ++i) {
+    const auto& p = path[i + offset];
+    out.push_back({d.update_log[i].first, d.update_log[i].second, {p.x, p.y, p.yaw}});
+  }
+  return out;
+}
+
+Pose2D RbpfSlam::poseAt(const std::vector<PathPoint>& path, double stamp, const Pose2D& odometry_at_stamp) {
+  if (path.empty()) throw std::invalid_argument("empty path");
+  auto it = std::upper_bound(path.begin(), path.end(), stamp,
+                             [](double t, const PathPoint& p) { return t < p.stamp; });
+  const PathPoint& anchor = it == path.begin() ? path.front() : *(it - 1);
+  return compose(anchor.pose, compose(inverse(anchor.odometry), odometry_at_stamp));
+}
+
+std::string saveMapServerFiles(const OccupancyGrid& grid, const std::string& base_path) {
+  if (grid.width <= 0 || grid.height <= 0) return "the map is empty";
+  cv::Mat image(grid.height, grid.width, CV_8UC1);
+  for (int y = 0; y < grid.height; ++y) {
+    for (int x = 0; x < grid.width; ++x) {
+      const std::int8_t v = grid.data[static_cast<size_t>(y) * grid.width + x];
+      // Image rows run top-down; grid rows bottom-up.
+      image.at<std::uint8_t>(grid.height - 1 - y, x) =
+          v < 0 ? 205 : static_cast<std::uint8_t>(std::lround(255.0 * (100 - v) / 100.0));
+    }
+  }
+  const std::string png = base_path + ".png";
+  if (!cv::imwrite(png, image)) return "cannot write " + png;
+  std::ofstream yaml(base_path + ".yaml");
+  if (!yaml) return "cannot write " + base_path + ".yaml";
+  const auto slash = png.find_last_of('/');
+  yaml << "image: " << (slash == std::string::npos ? png : png.substr(slash + 1)) << "\n"
+       << "resolution: " << grid.resolution << "\n"
+       << "origin: [" << grid.origin_x << ", " << grid.origin_y << ", 0.0]\n"
+       << "negate: 0\noccupied_thresh: 0.65\nfree_thresh: 0.196\n";
+  return yaml.good() ? std::string() : "write error on " + base_path + ".yaml";
+}
+
+}  // namespace nifti_slam
