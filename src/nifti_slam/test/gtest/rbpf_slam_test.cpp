@@ -105,13 +105,6 @@ TEST(RbpfSlam, DISABLED_TracksALoopWithDriftingOdometry) {
   EXPECT_GE(occupied, 6);
   const auto path = slam.bestPath();
   EXPECT_EQ(path.size(), slam.updates());
-
-  const std::string base = ::testing::TempDir() + "/nifti_slam_test_map";
-  EXPECT_EQ(nifti_slam::saveMapServerFiles(grid, base), "");
-  std::ifstream yaml(base + ".yaml");
-  std::string first;
-  std::getline(yaml, first);
-  EXPECT_EQ(first, "image: nifti_slam_test_map.png");
 }
 
 TEST(RbpfSlam, MapsTheRoomAndSavesMapServerFiles) {
