@@ -208,11 +208,11 @@ std::vector<std::uint8_t> WorldModel::renderPanorama(double x, double y, double 
   std::vector<ObjectHit> hits;
   const double cam_h = settings.camera_height, wall_h = settings.wall_height;
 
+  double gx, gy;  // the camera in grid coordinates
+  toGrid(x, y, &gx, &gy);
   for (size_t c = 0; c < width; ++c) {
     const double a = yaw + azimuths[c];
     const double dx = std::cos(a), dy = std::sin(a);
-    double gx, gy;
-    toGrid(x, y, &gx, &gy);
     const double gdx = origin_cos_ * dx + origin_sin_ * dy, gdy = -origin_sin_ * dx + origin_cos_ * dy;
     const RayHit wall = castWallRay(gx, gy, gdx, gdy, kFarWall);
     hits.clear();
