@@ -1,13 +1,13 @@
 <!-- The default mission, headless: `bash catkin_ws_setup.sh demo` runs this file.
-     What exists so far: the simulator (tunnel_accident) and a scripted waypoint tour of the tunnel that
-     passes behind two crashed cars and enters the first side room. SLAM, topological segmentation,
-     vision, the planner and dialogue join this file as their packages land. -->
+     What exists so far: the simulator (tunnel_accident), RBPF SLAM building /map, and a scripted waypoint
+     tour of the tunnel that passes behind two crashed cars and enters the first side room. Topological
+     segmentation, vision, the planner and dialogue join this file as their packages land. -->
 <launch>
   <arg name="world" default="tunnel_accident"/>
   <arg name="rate" default="1.0"/>
   <arg name="rviz" default="false"/>
 
-  <include file="$(dirname)/sim.launch">
+  <include file="$(dirname)/sim_slam.launch">
     <arg name="world" value="$(arg world)"/>
     <arg name="rate" value="$(arg rate)"/>
     <arg name="rviz" value="$(arg rviz)"/>

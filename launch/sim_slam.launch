@@ -1,11 +1,15 @@
-<!-- Simulator + SLAM: roslaunch launch/sim_slam.launch world:=office_rescue -->
+<!-- Simulator + SLAM tuned for the simulated laser: roslaunch launch/sim_slam.launch world:=office_rescue -->
 <launch>
   <arg name="world" default="tunnel_accident"/>
   <arg name="rate" default="1.0"/>
+  <arg name="rviz" default="false"/>
   <include file="$(dirname)/sim.launch">
     <arg name="world" value="$(arg world)"/>
     <arg name="rate" value="$(arg rate)"/>
     <arg name="standalone" value="false"/>
   </include>
-  <include file="$(dirname)/slam.launch"/>
+  <include file="$(dirname)/slam.launch">
+    <arg name="overrides" value="$(dirname)/../src/nifti_slam/config/sim.yaml"/>
+  </include>
+  <node if="$(arg rviz)" pkg="rviz" type="rviz" name="rviz" args="-d $(dirname)/../rviz/slam.rviz"/>
 </launch>

@@ -49,6 +49,5 @@ if(CATKIN_ENABLE_TESTING)
   find_package(rostest REQUIRED)
   catkin_add_gtest(${PROJECT_NAME}_core_test test/gtest/rbpf_slam_test.cpp)
   target_link_libraries(${PROJECT_NAME}_core_test ${PROJECT_NAME}_core)
-  # test/rostest/slam_sim.test (sim + SLAM, pose error < 0.3 m) is the acceptance test of issue 4; it fails
-  # today (0.42 m) and joins the suite once the filter's drift is fixed.
+  add_rostest(test/rostest/slam_sim.test)
 endif()

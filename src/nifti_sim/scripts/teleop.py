@@ -17,20 +17,13 @@ import rospy
 from geometry_msgs.msg import Twist
 from nav_msgs.msg import Odometry
 
+from nifti_sim.motion import waypoint_command
+
 KEYS = {"w": (1, 0), "x": (-1, 0), "a": (0, 1), "d": (0, -1)}
 
 
 def yaw_of(q):
     return math.atan2(2 * (q.w * q.z + q.x * q.y), 1 - 2 * (q.y * q.y + q.z * q.z))
-
-
-def waypoint_command(pose, target, linear_speed, angular_speed):
-    """(v, w) steering from pose (x, y, yaw) towards target (x, y): turn first, then drive and correct."""
-    dx, dy = target[0] - pose[0], target[1] - pose[1]
-    heading_error = math.atan2(math.sin(math.atan2(dy, dx) - pose[2]), math.cos(math.atan2(dy, dx) - pose[2]))
-    w = max(-angular_speed, min(angular_speed, 2.0 * heading_error))
-    v = linear_speed * max(0.0, math.cos(heading_error)) ** 4 * min(1.0, math.hypot(dx, dy))
-    return v, w
 
 
 def run_waypoints(pub, waypoints, linear_speed, angular_speed, tolerance, rate):

@@ -21,6 +21,11 @@
 
 namespace nifti_slam {
 
+namespace {
+// Largest range step between neighbouring beams, relative to the range, that upsampling treats as one surface.
+constexpr float kMaxInterpolatedJump = 0.1f;
+}  // namespace
+
 Pose2D compose(const Pose2D& a, const Pose2D& b) {
   const double c = std::cos(a.yaw), s = std::sin(a.yaw);
   return {a.x + c * b.x - s * b.y, a.y + s * b.x + c * b.y, std::atan2(std::sin(a.yaw + b.yaw), std::cos(a.yaw + b.yaw))};
@@ -38,6 +43,7 @@ std::string RbpfOptions::validate() const {
   if (resampling_method < 0 || resampling_method > 3) err << "resampling_method must be 0..3; ";
   if (!(resample_ess_threshold >= 0.0 && resample_ess_threshold <= 1.0)) err << "resample_ess_threshold must be in [0, 1]; ";
   if (!(linear_update >= 0.0) || !(angular_update >= 0.0)) err << "linear/angular update thresholds must be >= 0; ";
+  if (!(odometry_jump_limit > 0.0)) err << "odometry_jump_limit must be > 0; ";
   if (!(resolution > 0.0)) err << "resolution must be > 0; ";
   if (!(initial_half_size > resolution)) err << "initial_half_size must exceed the resolution; ";
   if (!(max_insertion_range > 0.0)) err << "max_insertion_range must be > 0; ";
@@ -50,6 +56,7 @@ std::string RbpfOptions::validate() const {
     if (!(a >= 0.0)) err << "motion_alphas must be >= 0; ";
   }
   if (!(laser_std > 0.0)) err << "laser_std must be > 0; ";
+  if (beam_upsampling < 1 || beam_upsampling > 16) err << "beam_upsampling must be in 1..16; ";
   return err.str();
 }
 
@@ -102,6 +109,7 @@ const OptionField kOptionFields[] = {
     NIFTI_REAL(linear_update),
     NIFTI_REAL(angular_update),
     NIFTI_REAL(temporal_update),
+    NIFTI_REAL(odometry_jump_limit),
     NIFTI_REAL(resolution),
     NIFTI_REAL(initial_half_size),
     NIFTI_REAL(max_insertion_range),
@@ -123,6 +131,7 @@ const OptionField kOptionFields[] = {
     NIFTI_REAL(motion_min_std_xy),
     NIFTI_REAL(motion_min_std_yaw_deg),
     NIFTI_REAL(laser_std),
+    NIFTI_INT(beam_upsampling),
 };
 #undef NIFTI_REAL
 #undef NIFTI_INT
@@ -153,12 +162,16 @@ std::string setOption(RbpfOptions& options, const std::string& name, double valu
   }
   for (const auto& f : kOptionFields) {
     if (name != f.name) continue;
+    RbpfOptions changed = options;
     if (f.real) {
-      *f.real(options) = value;
+      *f.real(changed) = value;
     } else {
       if (value != std::floor(value)) return name + ": expected an integer";
-      *f.integer(options) = static_cast<int>(value);
+      *f.integer(changed) = static_cast<int>(value);
     }
+    const std::string problem = changed.validate();
+    if (!problem.empty()) return name + ": " + problem;
+    options = changed;
     return {};
   }
   return "unknown option '" + name + "'";
@@ -173,6 +186,7 @@ struct RbpfSlam::Impl {
   Pose2D last_update_odometry, last_odometry;
   double last_stamp = 0.0;
   std::vector<std::pair<double, Pose2D>> update_log;  // (stamp, odometry) of every filter update
+  size_t odometry_jumps = 0;
 
   void start() {
     mrpt::random::getRandomGenerator().randomize(options.seed);
@@ -181,6 +195,7 @@ struct RbpfSlam::Impl {
     builder->initialize();
     started = false;
     update_log.clear();
+    odometry_jumps = 0;
   }
 
   Pose2D bestUpdatePose() const {
@@ -226,14 +241,25 @@ bool RbpfSlam::addScan(const Pose2D& odometry, const LaserScan& scan, double sta
                          stamp - d.update_log.back().first >= d.options.temporal_update;
   if (d.started && !moved && !timed_out) return false;
 
+  Pose2D motion = increment;
+  if (std::hypot(increment.x, increment.y) > d.options.odometry_jump_limit) {
+    ++d.odometry_jumps;
+    motion = {0.0, 0.0, 0.0};
+  }
   mrpt::obs::CActionRobotMovement2D action;
-  action.computeFromOdometry(mrpt::poses::CPose2D(increment.x, increment.y, increment.yaw), d.motion);
+  action.computeFromOdometry(mrpt::poses::CPose2D(motion.x, motion.y, motion.yaw), d.motion);
   action.timestamp = mrpt::Clock::fromDouble(stamp);
   mrpt::obs::CActionCollection actions;
   actions.insert(action);
 
   auto obs = std::make_shared<mrpt::obs::CObservation2DRangeScan>();
   const size_t n = scan.ranges.size();
+  // MRPT 2.5 is inconsistent about beam angles: points maps (ICP, likelihood field) space N beams by
+  // aperture / (N - 1), the occupancy-grid insertion by aperture / N. The mismatch (up to one beam increment)
+  // rotates every inserted scan against its matched pose. Upsampling the scan by beam_upsampling (ranges
+  // interpolated along surfaces, never across a depth jump or a no-return) shrinks it by that factor.
+  const size_t upsampling = static_cast<size_t>(d.options.beam_upsampling);
+  const size_t slots = upsampling * (n - 1) + 1;
   obs->aperture = static_cast<float>(scan.angle_increment * (n - 1));
   obs->rightToLeft = true;
   obs->maxRange = static_cast<float>(scan.range_max);
@@ -243,17 +269,37 @@ bool RbpfSlam::addScan(const Pose2D& odometry, const LaserScan& scan, double sta
   const double centre = scan.angle_min + 0.5 * obs->aperture;
   obs->sensorPose = mrpt::poses::CPose3D(scan.sensor_pose.x, scan.sensor_pose.y, scan.sensor_height,
                                          scan.sensor_pose.yaw + centre, 0.0, 0.0);
-  obs->resizeScan(n);
-  for (size_t i = 0; i < n; ++i) {
+  obs->resizeScan(slots);
+  auto valid = [&](size_t i) {
     const float r = scan.ranges[i];
-    const bool valid = std::isfinite(r) && r > 0.0f && r < scan.range_max;
-    obs->setScanRange(i, valid ? r : static_cast<float>(scan.range_max));
-    obs->setScanRangeValidity(i, valid);
+    return std::isfinite(r) && r > 0.0f && r < scan.range_max;
+  };
+  for (size_t slot = 0; slot < slots; ++slot) {
+    const size_t i = slot / upsampling, step = slot % upsampling;
+    float range = scan.ranges[i];
+    bool ok = valid(i);
+    if (step != 0) {
+      const float r0 = scan.ranges[i], r1 = scan.ranges[i + 1];
+      const float t = static_cast<float>(step) / upsampling;
+      const bool same_surface = ok && valid(i + 1) && std::fabs(r1 - r0) <= kMaxInterpolatedJump * std::min(r0, r1);
+      if (same_surface) {
+        range = r0 + t * (r1 - r0);
+      } else {  // nearest real beam
+        range = t < 0.5f ? r0 : r1;
+        ok = t < 0.5f ? ok : valid(i + 1);
+      }
+    }
+    obs->setScanRange(slot, ok ? range : static_cast<float>(scan.range_max));
+    obs->setScanRangeValidity(slot, ok);
   }
   mrpt::obs::CSensoryFrame frame;
   frame.insert(obs);
 
-  d.builder->processActionObservation(actions, frame);
+  try {
+    d.builder->processActionObservation(actions, frame);
+  } catch (const std::exception& e) {
+    throw std::runtime_error(std::string("MRPT rejected the update: ") + e.what());
+  }
   d.started = true;
   d.last_update_odometry = odometry;
   d.update_log.emplace_back(stamp, odometry);
@@ -261,6 +307,8 @@ bool RbpfSlam::addScan(const Pose2D& odometry, const LaserScan& scan, double sta
 }
 
 size_t RbpfSlam::updates() const { return impl_->update_log.size(); }
+
+size_t RbpfSlam::odometryJumps() const { return impl_->odometry_jumps; }
 
 PoseWithCovariance RbpfSlam::currentPose() const {
   const Impl& d = *impl_;

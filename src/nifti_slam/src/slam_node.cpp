@@ -109,6 +109,11 @@ class SlamNode {
         ROS_ERROR_THROTTLE(5.0, "nifti_slam: filter update failed, scan skipped: %s", e.what());
         return;
       }
+      if (slam_->odometryJumps() > odometry_jumps_) {
+        odometry_jumps_ = slam_->odometryJumps();
+        ROS_WARN("nifti_slam: odometry jumped more than %.1f m between updates (%zu so far); taken as no motion",
+                 options_.odometry_jump_limit, odometry_jumps_);
+      }
       map_to_odom = slam_->mapToOdom();
     }
     {
@@ -153,6 +158,7 @@ class SlamNode {
     {
       std::lock_guard<std::mutex> lock(mutex_);
       slam_->reset();
+      odometry_jumps_ = 0;
     }
     std::lock_guard<std::mutex> lock(transform_mutex_);
     have_transform_ = false;
@@ -264,6 +270,7 @@ class SlamNode {
   std::mutex mutex_;
   std::string map_frame_, odom_frame_, base_frame_, laser_frame_;
   size_t beam_count_ = 0;
+  size_t odometry_jumps_ = 0;
   double map_update_interval_, transform_period_, transform_tolerance_, tf_timeout_;
   ros::Time last_scan_stamp_, last_map_publish_;
   std::mutex transform_mutex_;  // guards map_to_odom_ and have_transform_ for the tf thread

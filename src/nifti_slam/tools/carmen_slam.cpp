@@ -1,8 +1,9 @@
 // Runs a CARMEN log (FLASER lines: laser + odometry) through the SLAM core at full speed and writes the
 // final estimate of the robot pose at every laser line:
-//   carmen_slam LOG OUT_TRAJECTORY [--map BASE] [option=value ...]
+//   carmen_slam LOG OUT_TRAJECTORY [--map BASE] [--range-max M] [option=value ...]
 // Output lines: "<ipc_timestamp %.5f> x y yaw". The robot odometry (odom_x odom_y odom_theta) drives the
-// filter; the laser's mount is taken from the laser pose relative to it.
+// filter; the laser's mount is taken from the laser pose relative to it. Ranges at or beyond --range-max
+// (default 81 m: CARMEN writes 81.91 for a no-return) are no-returns.
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -40,7 +41,7 @@ bool parseFlaser(const std::string& line, LaserLine* out) {
 }
 
 int usage() {
-  std::cerr << "usage: carmen_slam LOG OUT_TRAJECTORY [--map BASE] [option=value ...]\noptions:";
+  std::cerr << "usage: carmen_slam LOG OUT_TRAJECTORY [--map BASE] [--range-max M] [option=value ...]\noptions:";
   for (const auto& [name, value] : nifti_slam::optionValues({})) std::cerr << " " << name << "=" << value;
   std::cerr << "\n";
   return 2;
@@ -53,10 +54,16 @@ int main(int argc, char** argv) {
   nifti_slam::RbpfOptions options;
   options.max_insertion_range = 30.0;
   std::string map_base;
+  double range_max = 81.0;
   for (int i = 3; i < argc; ++i) {
     const std::string arg = argv[i];
     if (arg == "--map" && i + 1 < argc) {
       map_base = argv[++i];
+      continue;
+    }
+    if (arg == "--range-max" && i + 1 < argc) {
+      range_max = std::atof(argv[++i]);
+      if (!(range_max > 0.0)) return usage();
       continue;
     }
     const auto eq = arg.find('=');
@@ -91,7 +98,7 @@ int main(int argc, char** argv) {
     const size_t n = l.ranges.size();
     scan.angle_increment = M_PI / (n - 1);  // FLASER: 180 degrees, right to left
     scan.angle_min = -M_PI / 2;
-    scan.range_max = 81.0;  // 81.91 m marks a no-return
+    scan.range_max = range_max;
     scan.ranges = l.ranges;
     scan.sensor_pose = nifti_slam::compose(nifti_slam::inverse(l.odometry), l.laser);
     slam.addScan(l.odometry, scan, l.stamp);

@@ -39,6 +39,15 @@ def integrate_pose(pose, v, w, dt):
     return x + r * (math.sin(th2) - math.sin(th)), y - r * (math.cos(th2) - math.cos(th)), wrap_angle(th2)
 
 
+def waypoint_command(pose, target, linear_speed, angular_speed):
+    """(v, w) steering from pose (x, y, yaw) towards target (x, y): turn first, then drive and correct."""
+    dx, dy = target[0] - pose[0], target[1] - pose[1]
+    heading_error = wrap_angle(math.atan2(dy, dx) - pose[2])
+    w = max(-angular_speed, min(angular_speed, 2.0 * heading_error))
+    v = linear_speed * max(0.0, math.cos(heading_error)) ** 4 * min(1.0, math.hypot(dx, dy))
+    return v, w
+
+
 def odometry_increment(before, after):
     """(rot1, trans, rot2) of the motion before -> after (Probabilistic Robotics, Table 5.5); backward motion
     gives a negative translation rather than a half turn."""

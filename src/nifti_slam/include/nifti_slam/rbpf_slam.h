@@ -28,6 +28,7 @@ struct RbpfOptions {
   double linear_update = 0.5;   // m
   double angular_update = 0.25; // rad
   double temporal_update = -1.0; // s; > 0: also update after this long without one
+  double odometry_jump_limit = 3.0; // m; a larger odometry step between updates is a glitch: taken as no motion
   // Occupancy grid
   double resolution = 0.07;          // m
   double initial_half_size = 10.0;   // m, the grid grows as needed
@@ -53,6 +54,9 @@ struct RbpfOptions {
   double motion_min_std_yaw_deg = 0.2;   // deg
   // Laser
   double laser_std = 0.01;  // m
+  // Scan slots per beam handed to MRPT; > 1 compensates MRPT's beam-angle mismatch between grid insertion
+  // and matching (see addScan). Helps an ideal simulated laser, hurts the CSAIL log: off by default.
+  int beam_upsampling = 1;
   unsigned int seed = 0;
 
   // Empty when valid, else what is wrong.
@@ -98,6 +102,7 @@ class RbpfSlam {
   bool addScan(const Pose2D& odometry, const LaserScan& scan, double stamp);
 
   size_t updates() const;  // number of filter updates since reset
+  size_t odometryJumps() const;  // odometry steps beyond odometry_jump_limit since reset
   // Best estimate of base_link in the map frame at the last scan's time, with covariance.
   PoseWithCovariance currentPose() const;
   // map -> odom at the last scan's time.

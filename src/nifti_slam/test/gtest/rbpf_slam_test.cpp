@@ -52,13 +52,15 @@ nifti_slam::LaserScan scanAt(const Pose2D& p, std::mt19937& rng) {
 
 }  // namespace
 
-// Known problem (issue 4, open): in this clean rectangular room the filter drifts (0.3-0.7 m, and yaw
-// errors of 0.04 rad even with perfect odometry), while mapping by odometry alone is exact and the same
-// core reaches 0.07 m on the MIT CSAIL log. Disabled until the cause is found; run it with
-// --gtest_also_run_disabled_tests to reproduce.
-TEST(RbpfSlam, DISABLED_TracksALoopWithDriftingOdometry) {
+// With an ideal laser, as here and in the simulator, config/sim.yaml's settings are needed: MRPT's grid
+// insertion and matching disagree about beam angles (compensated by beam_upsampling), and without that the
+// filter drifts by 0.4 m on this loop.
+TEST(RbpfSlam, TracksALoopWithDriftingOdometry) {
   nifti_slam::RbpfOptions options;
-  options.particles = 10;
+  options.particles = 30;
+  options.pf_algorithm = 0;
+  options.likelihood_std_hit = 0.2;
+  options.beam_upsampling = 8;
   options.linear_update = 0.3;
   options.angular_update = 0.2;
   nifti_slam::RbpfSlam slam(options);
@@ -86,7 +88,7 @@ TEST(RbpfSlam, DISABLED_TracksALoopWithDriftingOdometry) {
   }
   EXPECT_GT(slam.updates(), 20u);
   EXPECT_LT(max_error, 0.15);
-  EXPECT_EQ(slam.particles().size(), 10u);
+  EXPECT_EQ(slam.particles().size(), 30u);
   const double ess = slam.effectiveSampleSize();
   EXPECT_GT(ess, 0.0);
   EXPECT_LE(ess, 1.0 + 1e-9);
@@ -156,6 +158,48 @@ TEST(RbpfSlam, SmallMotionsDoNotUpdateAndResetForgets) {
   EXPECT_EQ(slam.updates(), 0u);
 }
 
+TEST(RbpfSlam, OdometryJumpIsTakenAsNoMotion) {
+  nifti_slam::RbpfOptions options;
+  options.particles = 5;
+  nifti_slam::RbpfSlam slam(options);
+  std::mt19937 rng(3);
+  EXPECT_TRUE(slam.addScan({0, 0, 0}, scanAt({2, 2, 0}, rng), 0.0));
+  // The robot has not moved, but its odometry leaps 500 m (a driver reset, as in the CSAIL log).
+  EXPECT_TRUE(slam.addScan({500, 0, 0}, scanAt({2, 2, 0}, rng), 0.1));
+  EXPECT_EQ(slam.odometryJumps(), 1u);
+  EXPECT_NEAR(slam.currentPose().pose.x, 0.0, 0.2);
+  EXPECT_TRUE(slam.addScan({500.6, 0, 0}, scanAt({2.6, 2, 0}, rng), 0.2));
+  EXPECT_NEAR(slam.currentPose().pose.x, 0.6, 0.2);
+  EXPECT_EQ(slam.odometryJumps(), 1u);
+}
+
+TEST(RbpfSlam, BeamUpsamplingClearsFreeSpaceBetweenDistantBeams) {
+  // One scan of 1 degree beams: beyond ~4 m neighbouring rays are more than a 0.07 m cell apart, and MRPT
+  // places them a fraction of a beam off, so the cells straight ahead stay unknown without upsampling.
+  auto unknown_ahead = [](int upsampling) {
+    nifti_slam::RbpfOptions options;
+    options.particles = 1;
+    options.beam_upsampling = upsampling;
+    nifti_slam::RbpfSlam slam(options);
+    nifti_slam::LaserScan scan;
+    scan.angle_min = -M_PI / 2;
+    scan.angle_increment = M_PI / 180.0;
+    scan.range_max = 30.0;
+    scan.ranges.assign(181, 6.0f);
+    slam.addScan({0, 0, 0}, scan, 0.0);
+    const auto grid = slam.map();
+    int unknown = 0;
+    for (double x = 0.5; x < 5.7; x += grid.resolution) {
+      const int cx = static_cast<int>((x - grid.origin_x) / grid.resolution);
+      const int cy = static_cast<int>((0.01 - grid.origin_y) / grid.resolution);
+      unknown += grid.data[cy * grid.width + cx] < 0;
+    }
+    return unknown;
+  };
+  EXPECT_GT(unknown_ahead(1), 5);
+  EXPECT_EQ(unknown_ahead(8), 0);
+}
+
 TEST(RbpfOptions, ValidatesAndSetsByName) {
   nifti_slam::RbpfOptions options;
   EXPECT_EQ(options.validate(), "");
@@ -164,6 +208,8 @@ TEST(RbpfOptions, ValidatesAndSetsByName) {
   EXPECT_NE(nifti_slam::setOption(options, "particles", 1.5), "");
   EXPECT_NE(nifti_slam::setOption(options, "no_such_option", 1), "");
   EXPECT_NE(nifti_slam::setOption(options, "resolution", NAN), "");
+  EXPECT_NE(nifti_slam::setOption(options, "beam_upsampling", 0), "");
+  EXPECT_NE(nifti_slam::setOption(options, "odometry_jump_limit", -1), "");
   options.resolution = -1;
   EXPECT_NE(options.validate().find("resolution"), std::string::npos);
   EXPECT_THROW(nifti_slam::RbpfSlam{options}, std::invalid_argument);

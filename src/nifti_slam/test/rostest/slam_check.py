@@ -22,25 +22,29 @@ def relative(origin, pose):
 
 class SlamCheck(unittest.TestCase):
     def test_pose_error_and_map_coverage(self):
-        truth = {}
+        latest = {}
 
         def on_truth(m):
             p = m.pose.pose
-            truth["pose"] = (p.position.x, p.position.y, yaw_of(p.orientation))
+            latest["pose"] = (p.position.x, p.position.y, yaw_of(p.orientation))
+
+        def on_odom(m):
+            latest["odom"] = (m.pose.pose.position.x, m.pose.pose.position.y)
 
         rospy.Subscriber("/ground_truth/odom", Odometry, on_truth)
+        rospy.Subscriber("/odom", Odometry, on_odom)
         buffer = tf2_ros.Buffer()
         tf2_ros.TransformListener(buffer)
-        while "pose" not in truth and not rospy.is_shutdown():
+        while "pose" not in latest and not rospy.is_shutdown():
             rospy.sleep(0.1)
-        start = truth["pose"]
-        goal = relative(start, (start[0] + 14.0, start[1] + 3.5))
+        start = latest["pose"]
+        goal = (14.0, 3.5)  # the drive's last waypoint, in the odom frame
 
-        errors, driven = [], []
+        errors, driven, odom = [], [], (0.0, 0.0)
         deadline = rospy.Time.now() + rospy.Duration(90.0)
         while rospy.Time.now() < deadline and not rospy.is_shutdown():
             rospy.sleep(0.5)
-            expected = relative(start, truth["pose"])
+            expected = relative(start, latest["pose"])
             try:
                 t = buffer.lookup_transform("map", "base_link", rospy.Time(0), rospy.Duration(1.0))
             except tf2_ros.TransformException:
@@ -48,12 +52,14 @@ class SlamCheck(unittest.TestCase):
             got = (t.transform.translation.x, t.transform.translation.y)
             errors.append(math.hypot(got[0] - expected[0], got[1] - expected[1]))
             driven.append(expected)
-            if math.hypot(expected[0] - goal[0], expected[1] - goal[1]) < 0.5:
+            odom = latest.get("odom", (0.0, 0.0))
+            if math.hypot(odom[0] - goal[0], odom[1] - goal[1]) < 0.5:
                 break
         self.assertGreater(len(errors), 20, "map->base_link was rarely available")
         self.assertTrue(buffer.can_transform("map", "odom", rospy.Time(0), rospy.Duration(1.0)))
         self.assertLess(max(errors), 0.3, "max pose error %.3f m" % max(errors))
-        self.assertLess(math.hypot(driven[-1][0] - goal[0], driven[-1][1] - goal[1]), 0.5, "drive did not finish")
+        self.assertLess(math.hypot(odom[0] - goal[0], odom[1] - goal[1]), 0.5, "drive did not finish")
+        self.assertGreater(math.hypot(*driven[-1]), 10.0, "the robot hardly moved")
 
         grid = rospy.wait_for_message("/map", OccupancyGrid, timeout=30)
         info = grid.info
