@@ -12,6 +12,7 @@ add_message_files(FILES
   GraphNode.msg
   LocalizedObject.msg
   LocalizedObjectArray.msg
+  MapNodes.msg
   OperatorTurn.msg
   Plan.msg
   PlanStep.msg
