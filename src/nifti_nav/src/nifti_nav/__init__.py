@@ -1,0 +1,1 @@
+"""NIFTi navigation: ROS-free core (costmap, A* planner, frontiers, path follower, motion primitives)."""

@@ -1,0 +1,135 @@
+"""Frontier detection and selection for exploration.
+
+A frontier cell is a known free cell with an unknown 4-neighbour. Frontier cells are
+grouped into 8-connected clusters; small clusters are dropped. choose_frontier() trades
+the information gain of a frontier (its length) against the A* path length to reach it.
+"""
+
+import math
+from dataclasses import dataclass
+from typing import Optional
+
+import numpy as np
+from scipy.ndimage import distance_transform_edt, label
+
+from nifti_nav.planner import PlanResult, plan
+
+_EIGHT_CONNECTED = np.ones((3, 3), dtype=bool)
+
+
+@dataclass
+class Frontier:
+    """One cluster of frontier cells.
+
+    Attributes:
+        centroid: world (x, y) mean of the cluster cell centres [m].
+        size: number of cells.
+        cells: (row, col) tuples of the cluster cells.
+        length_m: size times resolution, an estimate of the frontier length [m].
+    """
+
+    centroid: tuple
+    size: int
+    cells: tuple
+    length_m: float
+
+
+@dataclass
+class FrontierChoice:
+    """The frontier picked by choose_frontier().
+
+    Attributes:
+        frontier: the chosen Frontier.
+        target_xy: reachable world point on the frontier the robot should drive to [m].
+        plan: the PlanResult from the robot to target_xy.
+        score: gain_weight * length_m - distance_weight * plan.length_m.
+    """
+
+    frontier: Frontier
+    target_xy: tuple
+    plan: PlanResult
+    score: float
+
+
+def frontier_mask(costmap):
+    """Boolean [row, col] mask of known free cells with an unknown 4-neighbour."""
+    unknown = costmap.unknown
+    near_unknown = np.zeros_like(unknown)
+    near_unknown[1:, :] |= unknown[:-1, :]
+    near_unknown[:-1, :] |= unknown[1:, :]
+    near_unknown[:, 1:] |= unknown[:, :-1]
+    near_unknown[:, :-1] |= unknown[:, 1:]
+    return costmap.free & near_unknown
+
+
+def find_frontiers(costmap, min_size=5):
+    """Frontier clusters of at least min_size cells, largest first."""
+    if min_size < 1:
+        raise ValueError(f"min_size must be >= 1, got {min_size}")
+    labels, count = label(frontier_mask(costmap), structure=_EIGHT_CONNECTED)
+    frontiers = []
+    for index in range(1, count + 1):
+        cells = np.argwhere(labels == index)
+        if len(cells) < min_size:
+            continue
+        mean_row, mean_col = cells.mean(axis=0)
+        centroid = (costmap.origin[0] + (mean_col + 0.5) * costmap.resolution,
+                    costmap.origin[1] + (mean_row + 0.5) * costmap.resolution)
+        frontiers.append(Frontier(centroid=centroid, size=len(cells),
+                                  cells=tuple((int(r), int(c)) for r, c in cells),
+                                  length_m=len(cells) * costmap.resolution))
+    frontiers.sort(key=lambda frontier: -frontier.size)
+    return frontiers
+
+
+def _is_blacklisted(point, blacklist):
+    return any(math.hypot(point[0] - x, point[1] - y) <= radius for x, y, radius in blacklist)
+
+
+def _frontier_target(frontier, costmap, reach_m):
+    """World centre of the non-lethal cell within reach_m of the frontier cells that is
+    nearest to the centroid, or None. Frontier cells next to unknown space are usually
+    lethal themselves (unknown counts as obstacle), hence the reach."""
+    cells = np.array(frontier.cells)
+    reach = int(math.ceil(reach_m / costmap.resolution))
+    r0 = max(0, cells[:, 0].min() - reach)
+    c0 = max(0, cells[:, 1].min() - reach)
+    r1 = min(costmap.shape[0], cells[:, 0].max() + reach + 1)
+    c1 = min(costmap.shape[1], cells[:, 1].max() + reach + 1)
+    not_frontier = np.ones((r1 - r0, c1 - c0), dtype=bool)
+    not_frontier[cells[:, 0] - r0, cells[:, 1] - c0] = False
+    near = distance_transform_edt(not_frontier) * costmap.resolution <= reach_m + 1e-9
+    candidates = np.argwhere(near & ~costmap.lethal[r0:r1, c0:c1]) + (r0, c0)
+    if len(candidates) == 0:
+        return None
+    centre_col = (frontier.centroid[0] - costmap.origin[0]) / costmap.resolution - 0.5
+    centre_row = (frontier.centroid[1] - costmap.origin[1]) / costmap.resolution - 0.5
+    distances = np.hypot(candidates[:, 0] - centre_row, candidates[:, 1] - centre_col)
+    nearest = candidates[int(np.argmin(distances))]
+    return costmap.cell_to_world(int(nearest[0]), int(nearest[1]))
+
+
+def choose_frontier(frontiers, robot_xy, costmap, blacklist=(), gain_weight=1.0,
+                    distance_weight=1.0) -> Optional[FrontierChoice]:
+    """Picks the frontier maximising gain_weight * length_m - distance_weight * path length.
+
+    The robot drives to the non-lethal cell nearest to the centroid among those within
+    robot_radius + 2 cells of the frontier. Frontiers whose centroid lies within a
+    blacklist entry (x, y, radius) are skipped, as are unreachable ones. Returns None when
+    no frontier is left.
+    """
+    reach_m = costmap.params.robot_radius + 2.0 * costmap.resolution
+    best = None
+    for frontier in frontiers:
+        if _is_blacklisted(frontier.centroid, blacklist):
+            continue
+        target = _frontier_target(frontier, costmap, reach_m)
+        if target is None:
+            continue
+        result = plan(costmap, robot_xy, target)
+        if not result.ok:
+            continue
+        score = gain_weight * frontier.length_m - distance_weight * result.length_m
+        if best is None or score > best.score:
+            best = FrontierChoice(frontier=frontier, target_xy=target, plan=result, score=score)
+    return best

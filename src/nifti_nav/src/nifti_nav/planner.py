@@ -1,0 +1,223 @@
+"""A* path planning on a Costmap, plus line-of-sight path shortcutting.
+
+The search is 8-connected with an octile heuristic; moving into a cell costs the step
+length times (1 + that cell's cost), so paths keep away from walls when it is cheap to.
+Diagonal steps may not cut the corner of a lethal cell. Per-direction step costs are
+precomputed with numpy so the Python loop only does heap and list work.
+"""
+
+import heapq
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+SQRT2 = math.sqrt(2.0)
+
+# (row offset, col offset, step length in cells)
+_DIRECTIONS = [(-1, 0, 1.0), (1, 0, 1.0), (0, -1, 1.0), (0, 1, 1.0),
+               (-1, -1, SQRT2), (-1, 1, SQRT2), (1, -1, SQRT2), (1, 1, SQRT2)]
+
+STATUSES = ("ok", "start_blocked", "goal_blocked", "no_path", "outside")
+
+
+@dataclass
+class PlanResult:
+    """Outcome of plan().
+
+    Attributes:
+        status: one of "ok", "start_blocked", "goal_blocked", "no_path", "outside".
+        path: world (x, y) points [m] from start to goal; empty unless status is "ok".
+        length_m: length of the polyline path [m] (0 unless status is "ok").
+    """
+
+    status: str
+    path: list = field(default_factory=list)
+    length_m: float = 0.0
+
+    @property
+    def ok(self):
+        return self.status == "ok"
+
+
+def path_length(path):
+    """Length [m] of a polyline given as (x, y) points."""
+    return sum(math.hypot(b[0] - a[0], b[1] - a[1]) for a, b in zip(path, path[1:]))
+
+
+def _step_cost_tables(costmap):
+    """Per-direction flat lists of the cost of stepping out of each padded cell.
+
+    The grid is padded with a lethal border, so neighbour indices never leave the array.
+    Returns (padded width, [(flat offset, cost list)], entry-allowed flat list).
+    """
+    rows, cols = costmap.shape
+    enter = np.full((rows + 2, cols + 2), np.inf)
+    enter[1:-1, 1:-1] = 1.0 + costmap.cost  # inf on lethal cells
+    width = cols + 2
+    tables = []
+    for d_row, d_col, step in _DIRECTIONS:
+        target = np.full_like(enter, np.inf)
+        # target[r, c] = enter[r + d_row, c + d_col] for interior cells.
+        target[1:-1, 1:-1] = enter[1 + d_row:rows + 1 + d_row, 1 + d_col:cols + 1 + d_col]
+        step_cost = step * target
+        if d_row and d_col:
+            # No corner cutting: both orthogonal neighbours must be enterable.
+            side_a = np.full_like(enter, np.inf)
+            side_b = np.full_like(enter, np.inf)
+            side_a[1:-1, 1:-1] = enter[1 + d_row:rows + 1 + d_row, 1:cols + 1]
+            side_b[1:-1, 1:-1] = enter[1:rows + 1, 1 + d_col:cols + 1 + d_col]
+            step_cost[np.isinf(side_a) | np.isinf(side_b)] = np.inf
+        tables.append((d_row * width + d_col, step_cost.ravel().tolist()))
+    return width, tables
+
+
+def _octile_heuristic(shape, goal_row, goal_col):
+    """Flat list (padded layout) of the octile distance in cells to the goal."""
+    rows, cols = shape
+    row_idx, col_idx = np.mgrid[-1:rows + 1, -1:cols + 1]
+    d_row = np.abs(row_idx - goal_row)
+    d_col = np.abs(col_idx - goal_col)
+    heuristic = np.maximum(d_row, d_col) + (SQRT2 - 1.0) * np.minimum(d_row, d_col)
+    return heuristic.ravel().tolist()
+
+
+def _astar(costmap, start_cell, goal_cell):
+    """List of (row, col) cells from start to goal, or None when unreachable."""
+    width, tables = _step_cost_tables(costmap)
+    heuristic = _octile_heuristic(costmap.shape, *goal_cell)
+    start = (start_cell[0] + 1) * width + start_cell[1] + 1
+    goal = (goal_cell[0] + 1) * width + goal_cell[1] + 1
+
+    best_cost = {start: 0.0}
+    parent = {start: -1}
+    closed = set()
+    # Ties on f are broken towards smaller h (deeper nodes) to avoid flooding open areas.
+    heap = [(heuristic[start], heuristic[start], start)]
+    inf = math.inf
+    while heap:
+        _, _, node = heapq.heappop(heap)
+        if node == goal:
+            break
+        if node in closed:
+            continue
+        closed.add(node)
+        node_cost = best_cost[node]
+        for offset, costs in tables:
+            step_cost = costs[node]
+            if step_cost == inf:
+                continue
+            neighbour = node + offset
+            new_cost = node_cost + step_cost
+            if new_cost < best_cost.get(neighbour, inf):
+                best_cost[neighbour] = new_cost
+                parent[neighbour] = node
+                h = heuristic[neighbour]
+                heapq.heappush(heap, (new_cost + h, h, neighbour))
+    else:
+        return None
+
+    cells = []
+    node = goal
+    while node != -1:
+        row, col = divmod(node, width)
+        cells.append((row - 1, col - 1))
+        node = parent[node]
+    cells.reverse()
+    return cells
+
+
+def _nearest_non_lethal_cell(costmap, row, col, max_distance_m):
+    """Closest non-lethal cell to (row, col) within max_distance_m, or None."""
+    reach = int(math.ceil(max_distance_m / costmap.resolution)) + 1
+    r0, r1 = max(0, row - reach), min(costmap.shape[0], row + reach + 1)
+    c0, c1 = max(0, col - reach), min(costmap.shape[1], col + reach + 1)
+    candidates = np.argwhere(~costmap.lethal[r0:r1, c0:c1])
+    if candidates.size == 0:
+        return None
+    candidates += (r0, c0)
+    distances = np.hypot(candidates[:, 0] - row, candidates[:, 1] - col)
+    best = int(np.argmin(distances))
+    if distances[best] * costmap.resolution > max_distance_m:
+        return None
+    return int(candidates[best, 0]), int(candidates[best, 1])
+
+
+def plan(costmap, start_xy, goal_xy, smooth=False):
+    """Plans a path from start_xy to goal_xy (world metres) on the costmap.
+
+    A start inside the inflated zone (lethal but not an obstacle cell) is allowed: the
+    search starts from the nearest non-lethal cell and the path still begins at start_xy.
+    The path ends exactly at goal_xy. With smooth=True the path is shortcut with
+    smooth_path().
+    """
+    start_cell = costmap.world_to_cell(*start_xy)
+    goal_cell = costmap.world_to_cell(*goal_xy)
+    if not (costmap.contains_cell(*start_cell) and costmap.contains_cell(*goal_cell)):
+        return PlanResult("outside")
+    if costmap.obstacle[start_cell]:
+        return PlanResult("start_blocked")
+    if costmap.lethal[goal_cell]:
+        return PlanResult("goal_blocked")
+
+    search_start = start_cell
+    if costmap.lethal[start_cell]:
+        # Escape the inflation: at most robot_radius (plus a cell) away from the start.
+        search_start = _nearest_non_lethal_cell(
+            costmap, *start_cell, costmap.params.robot_radius + costmap.resolution)
+        if search_start is None:
+            return PlanResult("start_blocked")
+
+    cells = _astar(costmap, search_start, goal_cell)
+    if cells is None:
+        return PlanResult("no_path")
+
+    points = [costmap.cell_to_world(row, col) for row, col in cells]
+    start_point = (float(start_xy[0]), float(start_xy[1]))
+    goal_point = (float(goal_xy[0]), float(goal_xy[1]))
+    if search_start == start_cell:
+        points[0] = start_point  # replace the start cell centre by the exact start
+    else:
+        points.insert(0, start_point)  # keep the escape cell centre
+    if len(points) > 1:
+        points[-1] = goal_point
+    else:
+        points.append(goal_point)
+    if smooth:
+        points = smooth_path(costmap, points)
+    return PlanResult("ok", points, path_length(points))
+
+
+def line_of_sight(costmap, a, b):
+    """Whether the straight segment a -> b (world points) crosses only non-lethal cells."""
+    distance = math.hypot(b[0] - a[0], b[1] - a[1])
+    samples = max(2, int(math.ceil(distance / (0.25 * costmap.resolution))) + 1)
+    fractions = np.linspace(0.0, 1.0, samples)
+    xs = a[0] + fractions * (b[0] - a[0])
+    ys = a[1] + fractions * (b[1] - a[1])
+    cols = np.floor((xs - costmap.origin[0]) / costmap.resolution).astype(int)
+    rows = np.floor((ys - costmap.origin[1]) / costmap.resolution).astype(int)
+    inside = (rows >= 0) & (rows < costmap.shape[0]) & (cols >= 0) & (cols < costmap.shape[1])
+    if not inside.all():
+        return False
+    return not costmap.lethal[rows, cols].any()
+
+
+def smooth_path(costmap, path):
+    """Shortcuts a path: from each kept point jump as far ahead as line of sight allows.
+
+    The first and last points are kept; consecutive points are always kept (so a start
+    inside the inflated zone still leaves it along the planned escape step).
+    """
+    if len(path) <= 2:
+        return list(path)
+    smoothed = [path[0]]
+    anchor = 0
+    while anchor < len(path) - 1:
+        # Greedy: extend the shortcut until line of sight first breaks.
+        reach = anchor + 1
+        while reach + 1 < len(path) and line_of_sight(costmap, path[anchor], path[reach + 1]):
+            reach += 1
+        smoothed.append(path[reach])
+        anchor = reach
+    return smoothed
