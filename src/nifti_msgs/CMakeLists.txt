@@ -27,7 +27,10 @@ add_service_files(FILES
   QueryKnowledge.srv
   SaveMap.srv)
 add_action_files(FILES
-  GotoNode.action)
+  Explore.action
+  GotoNode.action
+  GotoPose.action
+  Move.action)
 
 generate_messages(DEPENDENCIES
   std_msgs geometry_msgs nav_msgs sensor_msgs diagnostic_msgs actionlib_msgs)

@@ -119,13 +119,23 @@ def choose_frontier(frontiers, robot_xy, costmap, blacklist=(), gain_weight=1.0,
     no frontier is left.
     """
     reach_m = costmap.params.robot_radius + 2.0 * costmap.resolution
-    best = None
+    reachable = _reachable_cells(costmap, robot_xy)
+    candidates = []
     for frontier in frontiers:
         if _is_blacklisted(frontier.centroid, blacklist):
             continue
         target = _frontier_target(frontier, costmap, reach_m)
-        if target is None:
+        if target is None or (reachable is not None and not reachable[costmap.world_to_cell(*target)]):
             continue
+        # A path is never shorter than the straight line: this score bounds the real one from above.
+        bound = gain_weight * frontier.length_m - distance_weight * math.hypot(target[0] - robot_xy[0],
+                                                                               target[1] - robot_xy[1])
+        candidates.append((bound, frontier, target))
+    candidates.sort(key=lambda c: -c[0])
+    best = None
+    for bound, frontier, target in candidates:
+        if best is not None and bound <= best.score:
+            break  # no remaining frontier can beat the best one
         result = plan(costmap, robot_xy, target)
         if not result.ok:
             continue
@@ -133,3 +143,20 @@ def choose_frontier(frontiers, robot_xy, costmap, blacklist=(), gain_weight=1.0,
         if best is None or score > best.score:
             best = FrontierChoice(frontier=frontier, target_xy=target, plan=result, score=score)
     return best
+
+
+def _reachable_cells(costmap, robot_xy):
+    """bool mask of the non-lethal cells 8-connected to the robot's cell (the robot's own cell counts even
+    when lethal: the planner steps out of the inflated zone), or None when the robot is off the map."""
+    row, col = costmap.world_to_cell(*robot_xy)
+    if not costmap.contains_cell(row, col):
+        return None
+    open_cells = ~costmap.lethal
+    open_cells[row, col] = True
+    labels, _ = label(open_cells, structure=np.ones((3, 3), dtype=bool))
+    if costmap.lethal[row, col]:
+        # In the inflated zone the planner escapes to a nearby free cell: take every component near it.
+        reach = 2 * int(math.ceil(costmap.params.robot_radius / costmap.resolution))
+        window = labels[max(0, row - reach):row + reach + 1, max(0, col - reach):col + reach + 1]
+        return np.isin(labels, np.unique(window[window > 0]))
+    return labels == labels[row, col]

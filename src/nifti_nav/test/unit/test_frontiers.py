@@ -89,6 +89,24 @@ def test_unreachable_frontier_is_skipped():
     assert choose_frontier(frontiers, (1.0, 3.2), costmap).frontier.centroid[1] > 2.0
 
 
+def test_choice_equals_exhaustive_search_over_all_frontiers():
+    # The straight-line bound only prunes frontiers that cannot win: scoring every one by its A* path agrees.
+    from nifti_nav.planner import plan
+    grid = half_known_room()
+    grid[20, 5:30] = 100  # a long wall makes the lower frontier a detour
+    costmap = build_costmap(grid, RESOLUTION, (0.0, 0.0))
+    frontiers = find_frontiers(costmap, min_size=5)
+    robot = (1.0, 1.5)
+    for gain_weight in (0.5, 1.0, 3.0):
+        choice = choose_frontier(frontiers, robot, costmap, gain_weight=gain_weight)
+        scores = []
+        for f in frontiers:
+            alone = choose_frontier([f], robot, costmap)
+            result = plan(costmap, robot, alone.target_xy) if alone else None
+            scores.append(gain_weight * f.length_m - result.length_m if result and result.ok else -np.inf)
+        assert choice.frontier is frontiers[int(np.argmax(scores))]
+
+
 def test_bad_min_size_raises():
     costmap = build_costmap(half_known_room(), RESOLUTION, (0.0, 0.0))
     with pytest.raises(ValueError, match="min_size"):

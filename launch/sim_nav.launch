@@ -1,0 +1,15 @@
+<!-- Simulator + SLAM + topological graph + navigation, no scripted drive: send goals to /nav/goto_pose,
+     /nav/goto_node, /nav/move or /nav/explore (rviz 2D Nav Goal is not wired: use the actions).
+     roslaunch launch/sim_nav.launch world:=office_rescue rate:=2 -->
+<launch>
+  <arg name="world" default="tunnel_accident"/>
+  <arg name="rate" default="1.0"/>
+  <arg name="rviz" default="false"/>
+  <include file="$(dirname)/sim_slam.launch">
+    <arg name="world" value="$(arg world)"/>
+    <arg name="rate" value="$(arg rate)"/>
+  </include>
+  <include file="$(dirname)/toposeg.launch"/>
+  <include file="$(dirname)/nav.launch"/>
+  <node if="$(arg rviz)" pkg="rviz" type="rviz" name="rviz" args="-d $(dirname)/../rviz/toposeg.rviz"/>
+</launch>

@@ -1,0 +1,467 @@
+#!/usr/bin/env python3
+"""Navigation node: the ROS layer over nifti_nav (costmap, A*, pure pursuit, frontiers, primitives).
+
+Action servers (actionlib, nifti_msgs): ~goto_pose (GotoPose), ~goto_node (GotoNode: a node of the latest
+topological_graph), ~move (Move: forward/back/left/right/turn), ~explore (Explore: frontier exploration).
+One motion runs at a time; a goal sent while another runs is aborted with a reason.
+In: map (nav_msgs/OccupancyGrid), scan (sensor_msgs/LaserScan), topological_graph, tf map -> base_link.
+Out: cmd_vel (geometry_msgs/Twist), ~path (nav_msgs/Path), ~frontiers (visualization_msgs/MarkerArray).
+Parameters (defaults): ~robot_radius 0.35 m, ~inflation_radius 1.0 m, ~unknown_traversable false,
+~control_rate 10 Hz, ~max_linear 0.5 m/s, ~max_angular 1.0 rad/s, ~max_linear_accel 0.5 m/s^2,
+~max_angular_accel 1.5 rad/s^2, ~lookahead 0.6 m, ~goal_tolerance 0.25 m, ~default_timeout 120 s,
+~replan_period 2.0 s, ~blocked_horizon 1.0 s, ~max_recoveries 2, ~frontier_min_size 5 cells,
+~frontier_timeout 90 s, ~footprint_clearing_radius (robot_radius + 0.15 m: unknown cells this close to the
+robot count as free), ~map_frame map, ~base_frame base_link.
+"""
+import math
+import threading
+
+import actionlib
+import numpy as np
+import rospy
+import tf2_ros
+from geometry_msgs.msg import Point, PoseStamped, Twist
+from nav_msgs.msg import OccupancyGrid, Path
+from sensor_msgs.msg import LaserScan
+from std_msgs.msg import ColorRGBA
+from visualization_msgs.msg import Marker, MarkerArray
+
+from nifti_msgs.msg import (ExploreAction, ExploreFeedback, ExploreResult, GotoNodeAction, GotoNodeFeedback,
+                            GotoNodeResult, GotoPoseAction, GotoPoseFeedback, GotoPoseResult, MoveAction,
+                            MoveFeedback, MoveResult, TopologicalGraph)
+from nifti_nav.costmap import CostmapParams, build_costmap
+from nifti_nav.follower import PurePursuit, scan_blocked
+from nifti_nav.frontiers import choose_frontier, find_frontiers
+from nifti_nav.planner import plan
+from nifti_nav.primitives import motion_is_free, plan_motion
+
+# Outcome codes shared by GotoPose and GotoNode.
+REACHED, UNREACHABLE, BLOCKED, TIMEOUT, PREEMPTED = 0, 1, 2, 3, 4
+
+
+def yaw_of(q):
+    return math.atan2(2 * (q.w * q.z + q.x * q.y), 1 - 2 * (q.y * q.y + q.z * q.z))
+
+
+def wrap(a):
+    return math.atan2(math.sin(a), math.cos(a))
+
+
+class NavNode:
+    def __init__(self):
+        p = lambda name, default: rospy.get_param("~" + name, default)  # noqa: E731
+        self.costmap_params = CostmapParams(robot_radius=float(p("robot_radius", 0.35)),
+                                            inflation_radius=float(p("inflation_radius", 1.0)),
+                                            unknown_traversable=bool(p("unknown_traversable", False)))
+        self.costmap_params.validate()
+        self.follower = PurePursuit(lookahead=float(p("lookahead", 0.6)), max_linear=float(p("max_linear", 0.5)),
+                                    max_angular=float(p("max_angular", 1.0)),
+                                    max_linear_accel=float(p("max_linear_accel", 0.5)),
+                                    max_angular_accel=float(p("max_angular_accel", 1.5)),
+                                    goal_tolerance=float(p("goal_tolerance", 0.25)))
+        self.footprint_clearing = float(p("footprint_clearing_radius", self.costmap_params.robot_radius + 0.15))
+        self.rate_hz = float(p("control_rate", 10.0))
+        self.default_timeout = float(p("default_timeout", 120.0))
+        self.replan_period = float(p("replan_period", 2.0))
+        self.blocked_horizon = float(p("blocked_horizon", 1.0))
+        self.max_recoveries = int(p("max_recoveries", 2))
+        self.frontier_min_size = int(p("frontier_min_size", 5))
+        self.frontier_timeout = float(p("frontier_timeout", 90.0))
+        self.map_frame = p("map_frame", "map")
+        self.base_frame = p("base_frame", "base_link")
+
+        self.lock = threading.Lock()
+        self.motion_lock = threading.Lock()
+        self.map_msg = self.scan = self.graph = None
+        self.costmap = self.costmap_map = self.costmap_pose = None
+        self.tf_buffer = tf2_ros.Buffer()
+        tf2_ros.TransformListener(self.tf_buffer)
+        self.cmd_pub = rospy.Publisher("cmd_vel", Twist, queue_size=1)
+        self.path_pub = rospy.Publisher("~path", Path, queue_size=1, latch=True)
+        self.frontier_pub = rospy.Publisher("~frontiers", MarkerArray, queue_size=1, latch=True)
+        rospy.Subscriber("map", OccupancyGrid, self.on_map, queue_size=1, buff_size=1 << 24)
+        rospy.Subscriber("scan", LaserScan, self.on_scan, queue_size=1)
+        rospy.Subscriber("topological_graph", TopologicalGraph, self.on_graph, queue_size=1)
+        self.servers = {
+            "goto_pose": actionlib.SimpleActionServer("~goto_pose", GotoPoseAction, self.execute_goto_pose, False),
+            "goto_node": actionlib.SimpleActionServer("~goto_node", GotoNodeAction, self.execute_goto_node, False),
+            "move": actionlib.SimpleActionServer("~move", MoveAction, self.execute_move, False),
+            "explore": actionlib.SimpleActionServer("~explore", ExploreAction, self.execute_explore, False),
+        }
+        for server in self.servers.values():
+            server.start()
+        rospy.loginfo("nav: robot radius %.2f m, %.1f Hz control, unknown space %s",
+                      self.costmap_params.robot_radius, self.rate_hz,
+                      "traversable" if self.costmap_params.unknown_traversable else "blocked")
+
+    # --- inputs -------------------------------------------------------------------------------------------
+    def on_map(self, msg):
+        if len(msg.data) != msg.info.width * msg.info.height:
+            rospy.logwarn_throttle(5.0, "nav: map rejected: %d cells for %d x %d", len(msg.data), msg.info.width,
+                                   msg.info.height)
+            return
+        with self.lock:
+            self.map_msg = msg
+
+    def on_scan(self, msg):
+        with self.lock:
+            self.scan = msg
+
+    def on_graph(self, msg):
+        with self.lock:
+            self.graph = msg
+
+    def current_costmap(self, pose=None):
+        """Costmap of the latest map, None without a map. Unknown cells within footprint_clearing_radius of
+        pose count as free (the robot stands there; a forward-looking laser never sees them). Rebuilt when a new
+        map arrived or the robot moved a quarter metre since the last build."""
+        with self.lock:
+            msg = self.map_msg
+        if msg is None:
+            return None
+        pose = pose if pose is not None else self.costmap_pose
+        moved = pose is not None and (self.costmap_pose is None or
+                                      math.hypot(pose[0] - self.costmap_pose[0], pose[1] - self.costmap_pose[1]) > 0.25)
+        if self.costmap is None or self.costmap_map is not msg or moved:
+            info = msg.info
+            grid = np.asarray(msg.data, dtype=np.int8).reshape(info.height, info.width)
+            origin = (info.origin.position.x, info.origin.position.y)
+            if pose is not None:
+                grid = grid.copy()
+                rows, cols = np.ogrid[0:info.height, 0:info.width]
+                cx = origin[0] + (cols + 0.5) * info.resolution - pose[0]
+                cy = origin[1] + (rows + 0.5) * info.resolution - pose[1]
+                footprint = (cx * cx + cy * cy <= self.footprint_clearing ** 2) & (grid < 0)
+                grid[footprint] = 0
+            try:
+                self.costmap = build_costmap(grid, info.resolution, origin, self.costmap_params)
+                self.costmap_map, self.costmap_pose = msg, pose
+            except ValueError as e:
+                rospy.logwarn_throttle(5.0, "nav: map rejected: %s", e)
+        return self.costmap
+
+    def robot_pose(self):
+        """(x, y, yaw) of base_link in the map frame, or None."""
+        try:
+            t = self.tf_buffer.lookup_transform(self.map_frame, self.base_frame, rospy.Time(0), rospy.Duration(0.2))
+        except (tf2_ros.LookupException, tf2_ros.ConnectivityException, tf2_ros.ExtrapolationException):
+            return None
+        return t.transform.translation.x, t.transform.translation.y, yaw_of(t.transform.rotation)
+
+    def stamped(self, pose):
+        msg = PoseStamped()
+        msg.header.frame_id, msg.header.stamp = self.map_frame, rospy.Time.now()
+        if pose is not None:
+            msg.pose.position.x, msg.pose.position.y = pose[0], pose[1]
+            msg.pose.orientation.z, msg.pose.orientation.w = math.sin(pose[2] / 2), math.cos(pose[2] / 2)
+        return msg
+
+    def send(self, v, w):
+        cmd = Twist()
+        cmd.linear.x, cmd.angular.z = v, w
+        self.cmd_pub.publish(cmd)
+
+    def stop(self):
+        self.send(0.0, 0.0)
+
+    def blocked(self, v, w):
+        with self.lock:
+            scan = self.scan
+        if scan is None or (v == 0.0 and w == 0.0):
+            return False
+        return scan_blocked(np.asarray(scan.ranges), scan.angle_min, scan.angle_increment, v, w,
+                            self.costmap_params.robot_radius, self.blocked_horizon, scan.range_min, scan.range_max)
+
+    def publish_path(self, path):
+        msg = Path()
+        msg.header.frame_id, msg.header.stamp = self.map_frame, rospy.Time.now()
+        for x, y in path:
+            pose = PoseStamped(header=msg.header)
+            pose.pose.position.x, pose.pose.position.y = x, y
+            pose.pose.orientation.w = 1.0
+            msg.poses.append(pose)
+        self.path_pub.publish(msg)
+
+    # --- driving --------------------------------------------------------------------------------------------
+    def drive_to(self, goal_xy, timeout, preempted, feedback=None):
+        """Plan and follow a path to goal_xy. Returns (outcome, reason); the robot is stopped at the end."""
+        rate = rospy.Rate(self.rate_hz)
+        dt = 1.0 / self.rate_hz
+        deadline = rospy.Time.now() + rospy.Duration(timeout if timeout > 0 else self.default_timeout)
+        path, planned_at, recoveries, command = None, None, 0, (0.0, 0.0)
+        try:
+            while not rospy.is_shutdown():
+                if preempted():
+                    return PREEMPTED, "preempted"
+                if rospy.Time.now() > deadline:
+                    return TIMEOUT, "not reached in %.0f s" % (timeout if timeout > 0 else self.default_timeout)
+                pose = self.robot_pose()
+                costmap = self.current_costmap(pose) if pose is not None else None
+                if pose is None or costmap is None:
+                    self.stop()
+                    rate.sleep()
+                    continue
+                if path is None or (rospy.Time.now() - planned_at).to_sec() >= self.replan_period:
+                    result = plan(costmap, pose[:2], goal_xy, smooth=True)
+                    planned_at = rospy.Time.now()
+                    if not result.ok:
+                        if path is None:
+                            return UNREACHABLE, "no path (%s)" % result.status
+                        recoveries += 1
+                        if recoveries > self.max_recoveries:
+                            return BLOCKED, "path lost (%s) after %d recoveries" % (result.status, recoveries - 1)
+                        self.recover(preempted)
+                        path = None
+                        continue
+                    path = result.path
+                    self.publish_path(path)
+                v, w, done, remaining = self.follower.command(pose, path, command, dt)
+                if feedback is not None:
+                    feedback(remaining, pose)
+                if done and abs(command[0]) < 1e-3:
+                    return REACHED, "reached within %.2f m" % self.follower.goal_tolerance
+                if self.blocked(v, w):
+                    recoveries += 1
+                    if recoveries > self.max_recoveries:
+                        return BLOCKED, "obstacle on the way after %d recoveries" % (recoveries - 1)
+                    rospy.loginfo("nav: obstacle ahead, recovery %d", recoveries)
+                    self.recover(preempted)
+                    path, command = None, (0.0, 0.0)
+                    continue
+                command = (v, w)
+                self.send(v, w)
+                rate.sleep()
+            return PREEMPTED, "shutting down"
+        finally:
+            self.stop()
+
+    def recover(self, preempted):
+        """Stop, back up 0.3 m when the map allows it, and turn a quarter turn on the spot."""
+        self.stop()
+        pose = self.robot_pose()
+        costmap = self.current_costmap(pose) if pose is not None else None
+        back = plan_motion("back", 0.3)
+        if pose is not None and costmap is not None and motion_is_free(costmap, pose, back):
+            self.run_segments(back, preempted)
+        self.run_segments(plan_motion("turn", math.pi / 2), preempted)
+
+    def run_segments(self, segments, preempted, progress=None, check_scan=True):
+        """Drive segments closed-loop on the map pose. Returns DONE, BLOCKED or PREEMPTED (Move codes)."""
+        rate = rospy.Rate(self.rate_hz)
+        total = sum(abs(s.amount) for s in segments) or 1.0
+        done_amount = 0.0
+        try:
+            for segment in segments:
+                start = self.robot_pose()
+                while start is None and not rospy.is_shutdown():
+                    rate.sleep()
+                    start = self.robot_pose()
+                while not rospy.is_shutdown():
+                    if preempted():
+                        return MoveResult.PREEMPTED
+                    pose = self.robot_pose()
+                    if pose is None:
+                        self.stop()
+                        rate.sleep()
+                        continue
+                    if segment.kind == "translate":
+                        covered = math.hypot(pose[0] - start[0], pose[1] - start[1])
+                        left = abs(segment.amount) - covered
+                        v = math.copysign(min(self.follower.max_linear, max(0.05, left)), segment.amount)
+                        command = (v, 0.0)
+                    else:
+                        covered = abs(wrap(pose[2] - start[2]))
+                        left = abs(segment.amount) - covered
+                        w = math.copysign(min(self.follower.max_angular, max(0.15, 1.5 * left)), segment.amount)
+                        command = (0.0, w)
+                    if left <= (0.02 if segment.kind == "translate" else 0.03):
+                        break
+                    if check_scan and self.blocked(*command):
+                        return MoveResult.BLOCKED
+                    self.send(*command)
+                    if progress is not None:
+                        progress(min(1.0, (done_amount + covered) / total))
+                    rate.sleep()
+                done_amount += abs(segment.amount)
+            return MoveResult.DONE
+        finally:
+            self.stop()
+
+    def claim(self, server, result):
+        """Take the motion lock, or abort the goal with a reason when another motion runs."""
+        if self.motion_lock.acquire(blocking=False):
+            return True
+        result.reason = "another motion is running"
+        server.set_aborted(result, result.reason)
+        return False
+
+    # --- action servers -------------------------------------------------------------------------------------
+    def finish_goto(self, server, result, outcome, reason):
+        result.outcome, result.reason = outcome, reason
+        result.final_pose = self.stamped(self.robot_pose())
+        rospy.loginfo("nav: %s: %s", server.action_server.ns, reason)
+        if outcome == REACHED:
+            server.set_succeeded(result, reason)
+        elif outcome == PREEMPTED:
+            server.set_preempted(result, reason)
+        else:
+            server.set_aborted(result, reason)
+
+    def goto_feedback(self, server, feedback_type):
+        def send(remaining, pose):
+            server.publish_feedback(feedback_type(distance_remaining=remaining, current_pose=self.stamped(pose)))
+        return send
+
+    def execute_goto_pose(self, goal):
+        server, result = self.servers["goto_pose"], GotoPoseResult()
+        if not self.claim(server, result):
+            return
+        try:
+            target = goal.target.pose.position
+            frame = goal.target.header.frame_id or self.map_frame
+            if frame != self.map_frame or not (math.isfinite(target.x) and math.isfinite(target.y)):
+                self.finish_goto(server, result, UNREACHABLE, "target must be a finite point in frame %s, got %s"
+                                 % (self.map_frame, frame))
+                return
+            outcome, reason = self.drive_to((target.x, target.y), goal.timeout, server.is_preempt_requested,
+                                            self.goto_feedback(server, GotoPoseFeedback))
+            if outcome == REACHED and goal.align_heading:
+                pose = self.robot_pose()
+                turn = wrap(yaw_of(goal.target.pose.orientation) - pose[2]) if pose else 0.0
+                if self.run_segments(plan_motion("turn", turn), server.is_preempt_requested) == MoveResult.PREEMPTED:
+                    outcome, reason = PREEMPTED, "preempted while aligning"
+            self.finish_goto(server, result, outcome, reason)
+        finally:
+            self.motion_lock.release()
+
+    def execute_goto_node(self, goal):
+        server, result = self.servers["goto_node"], GotoNodeResult()
+        if not self.claim(server, result):
+            return
+        try:
+            with self.lock:
+                graph = self.graph
+            node = next((n for n in graph.nodes if n.id == goal.node_id), None) if graph else None
+            if node is None:
+                self.finish_goto(server, result, GotoNodeResult.UNKNOWN_NODE,
+                                 "node %d is not in the topological graph" % goal.node_id)
+                return
+            outcome, reason = self.drive_to((node.centroid.x, node.centroid.y), goal.timeout,
+                                            server.is_preempt_requested, self.goto_feedback(server, GotoNodeFeedback))
+            self.finish_goto(server, result, outcome, reason)
+        finally:
+            self.motion_lock.release()
+
+    def execute_move(self, goal):
+        server, result = self.servers["move"], MoveResult()
+        if not self.claim(server, result):
+            return
+        try:
+            try:
+                segments = plan_motion(goal.motion, goal.amount)
+            except ValueError as e:
+                result.outcome, result.reason = MoveResult.REFUSED, str(e)
+                server.set_aborted(result, result.reason)
+                return
+            pose = self.robot_pose()
+            costmap = self.current_costmap(pose) if pose is not None else None
+            if pose is None or costmap is None or not motion_is_free(costmap, pose, segments):
+                result.outcome = MoveResult.REFUSED
+                result.reason = "no map or pose yet" if pose is None or costmap is None else "the motion would collide"
+                server.set_aborted(result, result.reason)
+                return
+            result.outcome = self.run_segments(segments, server.is_preempt_requested,
+                                               lambda f: server.publish_feedback(MoveFeedback(progress=f)),
+                                               check_scan=goal.motion != "back")
+            result.reason = {MoveResult.DONE: "done", MoveResult.BLOCKED: "obstacle on the way",
+                             MoveResult.PREEMPTED: "preempted"}[result.outcome]
+            {MoveResult.DONE: server.set_succeeded, MoveResult.PREEMPTED: server.set_preempted}.get(
+                result.outcome, server.set_aborted)(result, result.reason)
+        finally:
+            self.motion_lock.release()
+
+    def execute_explore(self, goal):
+        server, result = self.servers["explore"], ExploreResult()
+        if not self.claim(server, result):
+            return
+        try:
+            self.explore(goal, server, result)
+        finally:
+            self.motion_lock.release()
+
+    def explore(self, goal, server, result):
+        started = rospy.Time.now()
+        blacklist, path_length, last = [], [0.0], [self.robot_pose()]
+
+        def explored_area(costmap):
+            return float(np.count_nonzero(costmap.free)) * costmap.resolution ** 2
+
+        def track(remaining, pose):
+            if last[0] is not None:
+                path_length[0] += math.hypot(pose[0] - last[0][0], pose[1] - last[0][1])
+            last[0] = pose
+            costmap = self.costmap
+            server.publish_feedback(ExploreFeedback(explored_area=explored_area(costmap) if costmap else 0.0,
+                                                    path_length=path_length[0]))
+
+        def finish(outcome, reason):
+            costmap = self.current_costmap()
+            result.outcome, result.reason = outcome, reason
+            result.explored_area = explored_area(costmap) if costmap else 0.0
+            result.path_length = path_length[0]
+            rospy.loginfo("nav: explore: %s (%.0f m^2, %.1f m driven)", reason, result.explored_area,
+                          result.path_length)
+            {ExploreResult.PREEMPTED: server.set_preempted, ExploreResult.FAILED: server.set_aborted}.get(
+                outcome, server.set_succeeded)(result, reason)
+
+        while not rospy.is_shutdown():
+            if server.is_preempt_requested():
+                return finish(ExploreResult.PREEMPTED, "preempted")
+            pose = self.robot_pose()
+            costmap = self.current_costmap(pose) if pose is not None else None
+            if costmap is None or pose is None:
+                rospy.sleep(0.5)
+                continue
+            if goal.time_budget > 0 and (rospy.Time.now() - started).to_sec() >= goal.time_budget:
+                return finish(ExploreResult.BUDGET_REACHED, "time budget of %.0f s spent" % goal.time_budget)
+            if goal.area_budget > 0 and explored_area(costmap) >= goal.area_budget:
+                return finish(ExploreResult.BUDGET_REACHED, "%.0f m^2 explored" % explored_area(costmap))
+            frontiers = find_frontiers(costmap, self.frontier_min_size)
+            self.publish_frontiers(frontiers)
+            choice = choose_frontier(frontiers, pose[:2], costmap, blacklist)
+            if choice is None:
+                return finish(ExploreResult.COMPLETE, "no reachable frontier left (%d blacklisted)" % len(blacklist))
+            area_before = explored_area(costmap)
+            outcome, reason = self.drive_to(choice.target_xy, self.frontier_timeout, server.is_preempt_requested,
+                                            track)
+            if outcome == PREEMPTED:
+                return finish(ExploreResult.PREEMPTED, "preempted")
+            costmap = self.current_costmap()
+            if outcome != REACHED or explored_area(costmap) <= area_before:
+                rospy.loginfo("nav: explore: frontier at (%.1f, %.1f) blacklisted: %s", *choice.target_xy,
+                              reason if outcome != REACHED else "no new area")
+                blacklist.append((choice.frontier.centroid[0], choice.frontier.centroid[1], 1.0))
+        finish(ExploreResult.PREEMPTED, "shutting down")
+
+    def publish_frontiers(self, frontiers):
+        out = MarkerArray()
+        out.markers.append(Marker(action=Marker.DELETEALL))
+        for i, f in enumerate(frontiers):
+            m = Marker(ns="frontiers", id=i, type=Marker.SPHERE, action=Marker.ADD)
+            m.header.frame_id, m.header.stamp = self.map_frame, rospy.Time.now()
+            m.pose.position = Point(f.centroid[0], f.centroid[1], 0.2)
+            m.pose.orientation.w = 1.0
+            m.scale.x = m.scale.y = m.scale.z = 0.2 + min(1.0, 0.1 * f.length_m)
+            m.color = ColorRGBA(1.0, 0.4, 0.0, 0.8)
+            out.markers.append(m)
+        self.frontier_pub.publish(out)
+
+
+def main():
+    rospy.init_node("nav")
+    NavNode()
+    rospy.spin()
+
+
+if __name__ == "__main__":
+    main()
