@@ -1,0 +1,196 @@
+#!/usr/bin/env python3
+"""Frontier exploration of the simulated worlds with the whole stack (simulator, SLAM, toposeg, nav).
+
+    source devel/setup.bash && .venv/bin/python tests/bench/explore_bench.py [--worlds tunnel_accident,office_rescue]
+        [--rate 3] [--budget 900] [--json PATH] [--plots DIR]
+
+Per world, launch/sim_nav.launch runs on its own ROS master (simulated time, --rate x real time); an
+Explore goal with a --budget s time budget is sent to /nav/explore. Recorded in simulated time: known free
+area of /map over time, against the world's free area reachable from the start (flood fill of the world
+image, objects removed); path length from /ground_truth/odom; /collision messages. Flat JSON keys per world:
+coverage_fraction_<world>, time_to_95_s_<world> (-1 when 95% was never reached), path_length_m_<world>,
+collisions_<world> (target 0). With --plots, a PNG per world: explored area over time and the final map with
+the driven path.
+"""
+import argparse
+import json
+import math
+import os
+import signal
+import socket
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+from scipy import ndimage
+
+ROOT = Path(__file__).resolve().parents[2]
+
+
+def free_port():
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        return s.getsockname()[1]
+
+
+def reachable_free_area(world_name):
+    """m^2 of free world cells connected to the robot's start (objects count as obstacles)."""
+    from nifti_sim.world import load_world
+
+    world = load_world(world_name)
+    rows, cols = world.occupied.shape
+    ys, xs = np.mgrid[0:rows, 0:cols]
+    px = world.origin[0] + (xs + 0.5) * world.resolution
+    py = world.origin[1] + (rows - 1 - ys + 0.5) * world.resolution
+    blocked = world.occupied.copy()
+    for obj in world.objects:
+        length, width, _ = obj.dimensions
+        c, s = math.cos(obj.yaw), math.sin(obj.yaw)
+        lx, ly = c * (px - obj.x) + s * (py - obj.y), -s * (px - obj.x) + c * (py - obj.y)
+        blocked |= (np.abs(lx) <= length / 2) & (np.abs(ly) <= width / 2)
+    labels, _ = ndimage.label(~blocked)
+    row, col = world.world_to_cell(*world.robot_start[:2])
+    return float(np.count_nonzero(labels == labels[row, col])) * world.resolution ** 2
+
+
+def worker(world_name, rate, budget, out_path):
+    """Runs in a child process whose ROS_MASTER_URI points at the world's own master."""
+    import actionlib
+    import rospy
+    from nav_msgs.msg import OccupancyGrid, Odometry
+
+    from nifti_msgs.msg import Collision, ExploreAction, ExploreGoal
+
+    rospy.init_node("explore_bench")
+    samples, path, collisions, latest = [], [], [0], {}
+    rospy.Subscriber("/map", OccupancyGrid, lambda m: latest.__setitem__("map", m), queue_size=1, buff_size=1 << 24)
+    rospy.Subscriber("/ground_truth/odom", Odometry, lambda m: path.append(
+        (m.header.stamp.to_sec(), m.pose.pose.position.x, m.pose.pose.position.y)), queue_size=100)
+    rospy.Subscriber("/collision", Collision, lambda m: collisions.__setitem__(0, collisions[0] + 1))
+    client = actionlib.SimpleActionClient("/nav/explore", ExploreAction)
+    client.wait_for_server(rospy.Duration(60))
+    rospy.wait_for_message("/map", OccupancyGrid, timeout=60)
+    start = rospy.Time.now()
+    client.send_goal(ExploreGoal(time_budget=budget))
+    last_map = None
+    while not rospy.is_shutdown() and not client.wait_for_result(rospy.Duration(1.0)):
+        grid = latest.get("map")
+        if grid is not None and grid is not last_map:
+            data = np.asarray(grid.data, dtype=np.int8)
+            area = float(np.count_nonzero((data >= 0) & (data < 50))) * grid.info.resolution ** 2
+            samples.append(((rospy.Time.now() - start).to_sec(), area))
+            last_map = grid
+        if (rospy.Time.now() - start).to_sec() > budget + 120:
+            client.cancel_goal()
+            break
+    result = client.get_result()
+    grid = latest["map"]
+    data = np.asarray(grid.data, dtype=np.int8).reshape(grid.info.height, grid.info.width)
+    np.savez(out_path, samples=np.asarray(samples), path=np.asarray(path), map=data,
+             resolution=grid.info.resolution, origin=(grid.info.origin.position.x, grid.info.origin.position.y),
+             collisions=collisions[0], outcome=result.outcome if result else -1,
+             reason=result.reason if result else "no result")
+
+
+def run_world(world_name, rate, budget, workdir):
+    port = free_port()
+    env = dict(os.environ, ROS_MASTER_URI="http://127.0.0.1:%d" % port, ROS_HOME=str(workdir / "ros_home"))
+    log = open(workdir / ("%s_launch.log" % world_name), "w")
+    launch = subprocess.Popen(["roslaunch", "-p", str(port), str(ROOT / "launch" / "sim_nav.launch"),
+                               "world:=" + world_name, "rate:=%g" % rate], env=env, stdout=log, stderr=subprocess.STDOUT,
+                              start_new_session=True)
+    out = workdir / ("%s.npz" % world_name)
+    try:
+        time.sleep(5.0)
+        subprocess.run([sys.executable, __file__, "--worker", world_name, "--rate", str(rate), "--budget",
+                        str(budget), "--out", str(out)], env=env, check=True, timeout=budget / max(rate, 0.5) * 4 + 300)
+    finally:
+        os.killpg(launch.pid, signal.SIGINT)
+        try:
+            launch.wait(timeout=30)
+        except subprocess.TimeoutExpired:
+            os.killpg(launch.pid, signal.SIGKILL)
+        log.close()
+    return dict(np.load(out, allow_pickle=True))
+
+
+def figures_of(world_name, run, reachable):
+    samples, path = run["samples"], run["path"]
+    coverage = samples[:, 1] / reachable if len(samples) else np.zeros(1)
+    reached = np.nonzero(coverage >= 0.95)[0]
+    steps = np.diff(path[:, 1:], axis=0) if len(path) > 1 else np.zeros((0, 2))
+    return {
+        "coverage_fraction": float(min(1.0, coverage[-1])),
+        "time_to_95_s": float(samples[reached[0], 0]) if len(reached) else -1.0,
+        "path_length_m": float(np.hypot(steps[:, 0], steps[:, 1]).sum()),
+        "collisions": int(run["collisions"]),
+        "explored_m2": float(samples[-1, 1]) if len(samples) else 0.0,
+        "reachable_m2": reachable,
+    }
+
+
+def plot(world_name, run, reachable, path_png):
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, (left, right) = plt.subplots(1, 2, figsize=(13, 5))
+    samples = run["samples"]
+    left.plot(samples[:, 0], samples[:, 1], label="known free area")
+    left.axhline(reachable, color="grey", linestyle="--", label="reachable free area (world)")
+    left.axhline(0.95 * reachable, color="grey", linestyle=":", label="95%")
+    left.set_xlabel("simulated time (s)")
+    left.set_ylabel("m^2")
+    left.set_title("%s: exploration" % world_name)
+    left.legend()
+    grid, res, origin = run["map"], float(run["resolution"]), run["origin"]
+    image = np.where(grid < 0, 0.6, np.where(grid >= 65, 0.0, 1.0))
+    extent = (origin[0], origin[0] + grid.shape[1] * res, origin[1], origin[1] + grid.shape[0] * res)
+    right.imshow(image, cmap="gray", origin="lower", extent=extent, vmin=0, vmax=1)
+    path = run["path"]
+    if len(path):
+        # Ground truth is in the world frame; the map frame is the start pose (yaw 0 in the shipped worlds).
+        right.plot(path[:, 1] - path[0, 1], path[:, 2] - path[0, 2], color="tab:red", linewidth=1)
+    right.set_title("final SLAM map and driven path")
+    fig.tight_layout()
+    fig.savefig(path_png, dpi=90)
+    plt.close(fig)
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--worlds", default="tunnel_accident,office_rescue")
+    ap.add_argument("--rate", type=float, default=3.0, help="simulated time per wall second")
+    ap.add_argument("--budget", type=float, default=900.0, help="s of simulated time per world")
+    ap.add_argument("--json")
+    ap.add_argument("--plots", help="folder for one PNG per world")
+    ap.add_argument("--workdir", default="/tmp/explore_bench")
+    ap.add_argument("--worker", help=argparse.SUPPRESS)
+    ap.add_argument("--out", help=argparse.SUPPRESS)
+    args = ap.parse_args()
+    if args.worker:
+        return worker(args.worker, args.rate, args.budget, args.out)
+    workdir = Path(args.workdir)
+    workdir.mkdir(parents=True, exist_ok=True)
+    figures = {}
+    for name in args.worlds.split(","):
+        reachable = reachable_free_area(name)
+        run = run_world(name, args.rate, args.budget, workdir)
+        world_figures = figures_of(name, run, reachable)
+        print("%-16s coverage %.3f of %.0f m^2, 95%% at %s, path %.1f m, collisions %d (explore: %s)" % (
+            name, world_figures["coverage_fraction"], reachable,
+            "%.0f s" % world_figures["time_to_95_s"] if world_figures["time_to_95_s"] >= 0 else "never",
+            world_figures["path_length_m"], world_figures["collisions"], run["reason"]), flush=True)
+        figures.update({"%s_%s" % (k, name): v for k, v in world_figures.items()})
+        if args.plots:
+            Path(args.plots).mkdir(parents=True, exist_ok=True)
+            plot(name, run, reachable, Path(args.plots) / ("explore_%s.png" % name))
+    if args.json:
+        Path(args.json).write_text(json.dumps(figures, indent=2, sort_keys=True) + "\n")
+
+
+if __name__ == "__main__":
+    main()
