@@ -6,7 +6,7 @@ topological_graph), ~move (Move: forward/back/left/right/turn), ~explore (Explor
 One motion runs at a time; a goal sent while another runs is aborted with a reason.
 In: map (nav_msgs/OccupancyGrid), scan (sensor_msgs/LaserScan), topological_graph, tf map -> base_link.
 Out: cmd_vel (geometry_msgs/Twist), ~path (nav_msgs/Path), ~frontiers (visualization_msgs/MarkerArray).
-Parameters (defaults): ~robot_radius 0.35 m, ~inflation_radius 1.0 m, ~unknown_traversable false,
+Parameters (defaults): ~robot_radius 0.42 m (footprint + margin), ~inflation_radius 1.0 m, ~unknown_traversable false,
 ~control_rate 10 Hz, ~max_linear 0.5 m/s, ~max_angular 1.0 rad/s, ~max_linear_accel 0.5 m/s^2,
 ~max_angular_accel 1.5 rad/s^2, ~lookahead 0.6 m, ~goal_tolerance 0.25 m, ~default_timeout 120 s,
 ~replan_period 2.0 s, ~blocked_horizon 1.0 s, ~max_recoveries 2, ~frontier_min_size 5 cells,
@@ -26,9 +26,9 @@ from sensor_msgs.msg import LaserScan
 from std_msgs.msg import ColorRGBA
 from visualization_msgs.msg import Marker, MarkerArray
 
-from nifti_msgs.msg import (ExploreAction, ExploreFeedback, ExploreResult, GotoNodeAction, GotoNodeFeedback,
+from nifti_msgs.msg import (Collision, ExploreAction, ExploreFeedback, ExploreResult, GotoNodeAction, GotoNodeFeedback,
                             GotoNodeResult, GotoPoseAction, GotoPoseFeedback, GotoPoseResult, MoveAction,
-                            MoveFeedback, MoveResult, TopologicalGraph)
+                            MoveFeedback, MoveGoal, MoveResult, TopologicalGraph)
 from nifti_nav.costmap import CostmapParams, build_costmap
 from nifti_nav.follower import PurePursuit, scan_blocked
 from nifti_nav.frontiers import choose_frontier, find_frontiers
@@ -50,7 +50,8 @@ def wrap(a):
 class NavNode:
     def __init__(self):
         p = lambda name, default: rospy.get_param("~" + name, default)  # noqa: E731
-        self.costmap_params = CostmapParams(robot_radius=float(p("robot_radius", 0.35)),
+        # 0.42 m: the simulated robot's 0.35 m footprint plus a margin for path smoothing and tracking error.
+        self.costmap_params = CostmapParams(robot_radius=float(p("robot_radius", 0.42)),
                                             inflation_radius=float(p("inflation_radius", 1.0)),
                                             unknown_traversable=bool(p("unknown_traversable", False)))
         self.costmap_params.validate()
@@ -73,6 +74,8 @@ class NavNode:
         self.lock = threading.Lock()
         self.motion_lock = threading.Lock()
         self.map_msg = self.scan = self.graph = None
+        self.last_collision = None
+        self.sensor_mounts = {}
         self.costmap = self.costmap_map = self.costmap_pose = None
         self.tf_buffer = tf2_ros.Buffer()
         tf2_ros.TransformListener(self.tf_buffer)
@@ -82,6 +85,7 @@ class NavNode:
         rospy.Subscriber("map", OccupancyGrid, self.on_map, queue_size=1, buff_size=1 << 24)
         rospy.Subscriber("scan", LaserScan, self.on_scan, queue_size=1)
         rospy.Subscriber("topological_graph", TopologicalGraph, self.on_graph, queue_size=1)
+        rospy.Subscriber("collision", Collision, self.on_collision, queue_size=1)
         self.servers = {
             "goto_pose": actionlib.SimpleActionServer("~goto_pose", GotoPoseAction, self.execute_goto_pose, False),
             "goto_node": actionlib.SimpleActionServer("~goto_node", GotoNodeAction, self.execute_goto_node, False),
@@ -111,14 +115,35 @@ class NavNode:
         with self.lock:
             self.graph = msg
 
-    def current_costmap(self, pose=None):
+    def on_collision(self, msg):
+        with self.lock:
+            self.last_collision = rospy.Time.now()
+
+    def sensor_mount(self, frame):
+        """(x, y, yaw) of a sensor frame in base_link, from tf (cached), or None while unknown."""
+        if frame not in self.sensor_mounts:
+            try:
+                t = self.tf_buffer.lookup_transform(self.base_frame, frame, rospy.Time(0), rospy.Duration(0.2))
+            except (tf2_ros.LookupException, tf2_ros.ConnectivityException, tf2_ros.ExtrapolationException):
+                return None
+            self.sensor_mounts[frame] = (t.transform.translation.x, t.transform.translation.y,
+                                         yaw_of(t.transform.rotation))
+        return self.sensor_mounts[frame]
+
+    def current_costmap(self, pose=None, clear_footprint=True):
         """Costmap of the latest map, None without a map. Unknown cells within footprint_clearing_radius of
         pose count as free (the robot stands there; a forward-looking laser never sees them). Rebuilt when a new
-        map arrived or the robot moved a quarter metre since the last build."""
+        map arrived or the robot moved a quarter metre since the last build. With clear_footprint false the
+        map is taken as it is (built afresh, not cached)."""
         with self.lock:
             msg = self.map_msg
         if msg is None:
             return None
+        if not clear_footprint:
+            info = msg.info
+            grid = np.asarray(msg.data, dtype=np.int8).reshape(info.height, info.width)
+            return build_costmap(grid, info.resolution, (info.origin.position.x, info.origin.position.y),
+                                 self.costmap_params)
         pose = pose if pose is not None else self.costmap_pose
         moved = pose is not None and (self.costmap_pose is None or
                                       math.hypot(pose[0] - self.costmap_pose[0], pose[1] - self.costmap_pose[1]) > 0.25)
@@ -165,12 +190,19 @@ class NavNode:
         self.send(0.0, 0.0)
 
     def blocked(self, v, w):
+        """Whether the live scan blocks the arc of (v, w), or the bumper-like /collision fired just now."""
         with self.lock:
-            scan = self.scan
+            scan, collision = self.scan, self.last_collision
+        if collision is not None and (rospy.Time.now() - collision).to_sec() < 0.5 and v != 0.0:
+            return True
         if scan is None or (v == 0.0 and w == 0.0):
             return False
+        mount = self.sensor_mount(scan.header.frame_id)
+        if mount is None:
+            return True  # cannot place the scan: do not drive blind
         return scan_blocked(np.asarray(scan.ranges), scan.angle_min, scan.angle_increment, v, w,
-                            self.costmap_params.robot_radius, self.blocked_horizon, scan.range_min, scan.range_max)
+                            self.costmap_params.robot_radius, self.blocked_horizon, scan.range_min, scan.range_max,
+                            sensor_pose=mount)
 
     def publish_path(self, path):
         msg = Path()
@@ -236,14 +268,9 @@ class NavNode:
             self.stop()
 
     def recover(self, preempted):
-        """Stop, back up 0.3 m when the map allows it, and turn a quarter turn on the spot."""
+        """Stop and turn a quarter turn on the spot (safe for the round footprint; backing up is blind)."""
         self.stop()
-        pose = self.robot_pose()
-        costmap = self.current_costmap(pose) if pose is not None else None
-        back = plan_motion("back", 0.3)
-        if pose is not None and costmap is not None and motion_is_free(costmap, pose, back):
-            self.run_segments(back, preempted)
-        self.run_segments(plan_motion("turn", math.pi / 2), preempted)
+        self.run_segments(plan_motion("turn", math.pi / 2), preempted, check_scan=False)
 
     def run_segments(self, segments, preempted, progress=None, check_scan=True):
         """Drive segments closed-loop on the map pose. Returns DONE, BLOCKED or PREEMPTED (Move codes)."""
@@ -363,8 +390,10 @@ class NavNode:
                 result.outcome, result.reason = MoveResult.REFUSED, str(e)
                 server.set_aborted(result, result.reason)
                 return
+            # Backing up is checked on the map as it is, without the footprint clearing: what the laser never
+            # saw (behind the robot) stays an obstacle, so backing into it is refused.
             pose = self.robot_pose()
-            costmap = self.current_costmap(pose) if pose is not None else None
+            costmap = self.current_costmap(pose, clear_footprint=goal.motion != MoveGoal.BACK) if pose else None
             if pose is None or costmap is None or not motion_is_free(costmap, pose, segments):
                 result.outcome = MoveResult.REFUSED
                 result.reason = "no map or pose yet" if pose is None or costmap is None else "the motion would collide"

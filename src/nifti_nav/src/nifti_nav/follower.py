@@ -148,11 +148,11 @@ class PurePursuit:
 
 
 def scan_blocked(ranges, angle_min, angle_increment, v, w, robot_radius, horizon_s,
-                 range_min=0.0, range_max=math.inf):
+                 range_min=0.0, range_max=math.inf, sensor_pose=(0.0, 0.0, 0.0)):
     """Whether driving at (v, w) for horizon_s brings the robot onto a laser point.
 
-    The laser is assumed at the base_link origin, which is also the centre of the circular
-    footprint of radius robot_radius. The arc is sampled; a point blocks the motion when it
+    sensor_pose: (x, y, yaw) of the laser in base_link, whose origin is the centre of the
+    circular footprint of radius robot_radius. The arc is sampled; a point blocks the motion when it
     comes within robot_radius of a sampled centre that is closer to it than the current
     centre is, so turning on the spot or moving away from something already too close is
     never blocked. Invalid readings (non-finite, <= range_min, > range_max) are ignored.
@@ -169,8 +169,9 @@ def scan_blocked(ranges, angle_min, angle_increment, v, w, robot_radius, horizon
         valid = np.isfinite(readings) & (readings > range_min) & (readings <= range_max)
     if not valid.any() or abs(v) * horizon_s == 0.0:
         return False  # no points, or the footprint centre does not move
-    points = np.stack([readings[valid] * np.cos(angles[valid]),
-                       readings[valid] * np.sin(angles[valid])], axis=1)
+    sx, sy, syaw = sensor_pose
+    beam = angles[valid] + syaw
+    points = np.stack([sx + readings[valid] * np.cos(beam), sy + readings[valid] * np.sin(beam)], axis=1)
 
     travel = abs(v) * horizon_s
     samples = int(math.ceil(travel / (0.25 * robot_radius))) + 1

@@ -124,3 +124,16 @@ def test_scan_ignores_invalid_readings_and_validates_input():
         scan_blocked(ranges, angle_min, increment, 0.5, 0.0, 0.0, 1.0)
     with pytest.raises(ValueError, match="horizon_s"):
         scan_blocked(ranges, angle_min, increment, 0.5, 0.0, 0.35, -1.0)
+
+
+def test_scan_blocked_takes_the_sensor_mount_into_account():
+    # A point 0.6 m ahead of the laser; driving 0.3 m ahead. Laser at the centre: the point ends 0.3 m from the
+    # centre (blocked); laser mounted 0.2 m ahead: 0.5 m (free); laser mounted 0.2 m behind: 0.1 m (blocked).
+    ranges = np.full(181, np.inf)
+    ranges[90] = 0.6
+    args = (-math.pi / 2, math.pi / 180, 0.3, 0.0, 0.35, 1.0)
+    assert scan_blocked(ranges, *args)
+    assert not scan_blocked(ranges, *args, sensor_pose=(0.2, 0.0, 0.0))
+    assert scan_blocked(ranges, *args, sensor_pose=(-0.2, 0.0, 0.0))
+    # A mount turned by 90 degrees puts the point to the left, off the straight path.
+    assert not scan_blocked(ranges, *args, sensor_pose=(0.0, 0.0, math.pi / 2))
