@@ -1,0 +1,8 @@
+cmake_minimum_required(VERSION 3.10)
+project(nifti_planner)
+
+find_package(catkin REQUIRED)
+
+catkin_python_setup()
+
+catkin_package()

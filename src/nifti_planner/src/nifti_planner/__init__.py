@@ -1,0 +1,1 @@
+"""Logic-based task planning and execution monitoring: the Prolog engine bridge and its ROS-free helpers."""

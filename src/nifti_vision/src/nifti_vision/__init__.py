@@ -1,0 +1,1 @@
+"""Object detection on the omnidirectional camera and 3D localization from bearings (ROS-free core)."""
