@@ -10,11 +10,13 @@ add_message_files(FILES
   Collision.msg
   GraphEdge.msg
   GraphNode.msg
+  KnowledgeSnapshot.msg
   LocalizedObject.msg
   LocalizedObjectArray.msg
   MapNodes.msg
   OperatorTurn.msg
   Plan.msg
+  PlanHistory.msg
   PlanStep.msg
   RegionLabelMap.msg
   RobotTurn.msg
@@ -23,10 +25,12 @@ add_message_files(FILES
 add_service_files(FILES
   GetPlannerStatus.srv
   InterruptTask.srv
+  LearnInstance.srv
   PostTask.srv
   QueryKnowledge.srv
   SaveMap.srv)
 add_action_files(FILES
+  ExecuteAction.action
   Explore.action
   GotoNode.action
   GotoPose.action

@@ -14,6 +14,7 @@
   <depend>pluginlib</depend>
   <depend>geometry_msgs</depend>
   <depend>visualization_msgs</depend>
+  <depend>diagnostic_msgs</depend>
   <depend>nifti_msgs</depend>
   <build_depend>eigen</build_depend>
   <build_depend>pybind11-dev</build_depend>
@@ -27,6 +28,7 @@
   <exec_depend>python3-opencv</exec_depend>
   <exec_depend>python3-sklearn</exec_depend>
   <test_depend>python3-pytest</test_depend>
+  <test_depend>gtest</test_depend>
   <test_depend>rostest</test_depend>
   <test_depend>nifti_slam</test_depend>
 

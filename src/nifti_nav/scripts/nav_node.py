@@ -2,16 +2,20 @@
 """Navigation node: the ROS layer over nifti_nav (costmap, A*, pure pursuit, frontiers, primitives).
 
 Action servers (actionlib, nifti_msgs): ~goto_pose (GotoPose), ~goto_node (GotoNode: a node of the latest
-topological_graph), ~move (Move: forward/back/left/right/turn), ~explore (Explore: frontier exploration).
+planner_graph, regions and approach nodes, or of topological_graph), ~move (Move: forward/back/left/right/turn), ~explore (Explore: frontier exploration).
 One motion runs at a time; a goal sent while another runs is aborted with a reason.
-In: map (nav_msgs/OccupancyGrid), scan (sensor_msgs/LaserScan), topological_graph, tf map -> base_link.
+In: map (nav_msgs/OccupancyGrid), scan (sensor_msgs/LaserScan), topological_graph, planner_graph,
+tf map -> base_link.
+~goal (geometry_msgs/PoseStamped, e.g. rviz's 2D Nav Goal on /nav/goal) starts a GotoPose to it.
 Out: cmd_vel (geometry_msgs/Twist), ~path (nav_msgs/Path), ~frontiers (visualization_msgs/MarkerArray).
-Parameters (defaults): ~robot_radius 0.42 m (footprint + margin), ~inflation_radius 1.0 m, ~unknown_traversable false,
-~control_rate 10 Hz, ~max_linear 0.5 m/s, ~max_angular 1.0 rad/s, ~max_linear_accel 0.5 m/s^2,
-~max_angular_accel 1.5 rad/s^2, ~lookahead 0.6 m, ~goal_tolerance 0.25 m, ~default_timeout 120 s,
-~replan_period 2.0 s, ~blocked_horizon 1.0 s, ~max_recoveries 2, ~frontier_min_size 5 cells,
-~frontier_timeout 90 s, ~footprint_clearing_radius (robot_radius + 0.15 m: unknown cells this close to the
-robot count as free), ~map_frame map, ~base_frame base_link.
+Parameters (defaults): ~robot_radius 0.42 m (planning: footprint + margin), ~footprint_radius 0.40 m (the
+laser check of the arc ahead: the simulated robot's 0.35 m plus 5 cm for its unseen sides),
+~inflation_radius 1.0 m, ~unknown_traversable false, ~control_rate 10 Hz, ~max_linear 0.5 m/s,
+~max_angular 1.0 rad/s, ~max_linear_accel 0.5 m/s^2, ~max_angular_accel 1.5 rad/s^2, ~lookahead 0.6 m,
+~goal_tolerance 0.25 m, ~default_timeout 120 s, ~replan_period 2.0 s, ~blocked_horizon 1.0 s (capped at the
+path length left), ~max_recoveries 2, ~frontier_min_size 5 cells, ~frontier_timeout 90 s,
+~footprint_clearing_radius (robot_radius + 0.15 m: unknown cells this close to the robot count as free),
+~map_frame map, ~base_frame base_link.
 """
 import math
 import threading
@@ -27,7 +31,8 @@ from std_msgs.msg import ColorRGBA
 from visualization_msgs.msg import Marker, MarkerArray
 
 from nifti_msgs.msg import (Collision, ExploreAction, ExploreFeedback, ExploreResult, GotoNodeAction, GotoNodeFeedback,
-                            GotoNodeResult, GotoPoseAction, GotoPoseFeedback, GotoPoseResult, MoveAction,
+                            GotoNodeResult, GotoPoseAction, GotoPoseFeedback, GotoPoseGoal,
+                            GotoPoseResult, MoveAction,
                             MoveFeedback, MoveGoal, MoveResult, TopologicalGraph)
 from nifti_nav.costmap import CostmapParams, build_costmap
 from nifti_nav.follower import PurePursuit, scan_blocked
@@ -60,6 +65,9 @@ class NavNode:
                                     max_linear_accel=float(p("max_linear_accel", 0.5)),
                                     max_angular_accel=float(p("max_angular_accel", 1.5)),
                                     goal_tolerance=float(p("goal_tolerance", 0.25)))
+        self.footprint_radius = float(p("footprint_radius", 0.40))
+        if not 0.0 < self.footprint_radius <= self.costmap_params.robot_radius:
+            raise ValueError("footprint_radius must be in (0, robot_radius], got %r" % self.footprint_radius)
         self.footprint_clearing = float(p("footprint_clearing_radius", self.costmap_params.robot_radius + 0.15))
         self.rate_hz = float(p("control_rate", 10.0))
         self.default_timeout = float(p("default_timeout", 120.0))
@@ -73,7 +81,8 @@ class NavNode:
 
         self.lock = threading.Lock()
         self.motion_lock = threading.Lock()
-        self.map_msg = self.scan = self.graph = None
+        self.map_msg = self.scan = None
+        self.graphs = {}
         self.last_collision = None
         self.sensor_mounts = {}
         self.costmap = self.costmap_map = self.costmap_pose = None
@@ -84,7 +93,9 @@ class NavNode:
         self.frontier_pub = rospy.Publisher("~frontiers", MarkerArray, queue_size=1, latch=True)
         rospy.Subscriber("map", OccupancyGrid, self.on_map, queue_size=1, buff_size=1 << 24)
         rospy.Subscriber("scan", LaserScan, self.on_scan, queue_size=1)
-        rospy.Subscriber("topological_graph", TopologicalGraph, self.on_graph, queue_size=1)
+        # Regions from the segmentation; approach nodes of objects only in the planner's graph.
+        rospy.Subscriber("topological_graph", TopologicalGraph, self.on_graph, callback_args="regions", queue_size=1)
+        rospy.Subscriber("planner_graph", TopologicalGraph, self.on_graph, callback_args="planner", queue_size=1)
         rospy.Subscriber("collision", Collision, self.on_collision, queue_size=1)
         self.servers = {
             "goto_pose": actionlib.SimpleActionServer("~goto_pose", GotoPoseAction, self.execute_goto_pose, False),
@@ -94,6 +105,9 @@ class NavNode:
         }
         for server in self.servers.values():
             server.start()
+        # rviz's "2D Nav Goal" tool: a pose on ~goal becomes a GotoPose goal (replacing the one running).
+        self.goal_client = actionlib.SimpleActionClient(rospy.resolve_name("~goto_pose"), GotoPoseAction)
+        rospy.Subscriber("~goal", PoseStamped, self.on_goal, queue_size=1)
         rospy.loginfo("nav: robot radius %.2f m, %.1f Hz control, unknown space %s",
                       self.costmap_params.robot_radius, self.rate_hz,
                       "traversable" if self.costmap_params.unknown_traversable else "blocked")
@@ -111,9 +125,19 @@ class NavNode:
         with self.lock:
             self.scan = msg
 
-    def on_graph(self, msg):
+    def on_graph(self, msg, source):
         with self.lock:
-            self.graph = msg
+            self.graphs[source] = msg
+
+    def on_goal(self, msg):
+        if msg.header.frame_id.lstrip("/") != self.map_frame:
+            rospy.logwarn("nav: goal in frame %r ignored: goals must be in %r", msg.header.frame_id, self.map_frame)
+            return
+        if not all(math.isfinite(v) for v in (msg.pose.position.x, msg.pose.position.y)):
+            rospy.logwarn("nav: goal with a non-finite position ignored")
+            return
+        rospy.loginfo("nav: goal (%.2f, %.2f) from ~goal", msg.pose.position.x, msg.pose.position.y)
+        self.goal_client.send_goal(GotoPoseGoal(target=msg, align_heading=True))
 
     def on_collision(self, msg):
         with self.lock:
@@ -189,19 +213,21 @@ class NavNode:
     def stop(self):
         self.send(0.0, 0.0)
 
-    def blocked(self, v, w):
-        """Whether the live scan blocks the arc of (v, w), or the bumper-like /collision fired just now."""
+    def blocked(self, v, w, remaining=math.inf):
+        """Whether the live scan blocks the arc of (v, w) over the blocked horizon, but not beyond the
+        `remaining` path length (a goal near a wall is not blocked by it), or /collision fired just now."""
         with self.lock:
             scan, collision = self.scan, self.last_collision
         if collision is not None and (rospy.Time.now() - collision).to_sec() < 0.5 and v != 0.0:
             return True
         if scan is None or (v == 0.0 and w == 0.0):
             return False
+        horizon = min(self.blocked_horizon, (remaining + 0.1) / max(abs(v), 1e-3))
         mount = self.sensor_mount(scan.header.frame_id)
         if mount is None:
             return True  # cannot place the scan: do not drive blind
         return scan_blocked(np.asarray(scan.ranges), scan.angle_min, scan.angle_increment, v, w,
-                            self.costmap_params.robot_radius, self.blocked_horizon, scan.range_min, scan.range_max,
+                            self.footprint_radius, horizon, scan.range_min, scan.range_max,
                             sensor_pose=mount)
 
     def publish_path(self, path):
@@ -252,7 +278,7 @@ class NavNode:
                     feedback(remaining, pose)
                 if done and abs(command[0]) < 1e-3:
                     return REACHED, "reached within %.2f m" % self.follower.goal_tolerance
-                if self.blocked(v, w):
+                if self.blocked(v, w, remaining):
                     recoveries += 1
                     if recoveries > self.max_recoveries:
                         return BLOCKED, "obstacle on the way after %d recoveries" % (recoveries - 1)
@@ -367,8 +393,9 @@ class NavNode:
             return
         try:
             with self.lock:
-                graph = self.graph
-            node = next((n for n in graph.nodes if n.id == goal.node_id), None) if graph else None
+                graphs = [self.graphs.get("planner"), self.graphs.get("regions")]
+            nodes = (n for graph in graphs if graph is not None for n in graph.nodes)
+            node = next((n for n in nodes if n.id == goal.node_id), None)
             if node is None:
                 self.finish_goto(server, result, GotoNodeResult.UNKNOWN_NODE,
                                  "node %d is not in the topological graph" % goal.node_id)

@@ -63,10 +63,6 @@ class GridLayer:
         return (int(math.floor((y - self.origin[1]) / self.resolution)),
                 int(math.floor((x - self.origin[0]) / self.resolution)))
 
-    def same_geometry(self, other):
-        return (self.data.shape == other.data.shape and abs(self.resolution - other.resolution) < 1e-9
-                and np.allclose(self.origin, other.origin, atol=1e-6))
-
 
 @dataclass
 class ObjectPose:
@@ -103,11 +99,9 @@ class ApproachNodeBuilder:
 
     def build(self, objects, occupancy, labels, region_centroids):
         """Approach nodes of `objects` (ObjectPose) on `occupancy` (GridLayer of int8 occupancy values) and
-        `labels` (GridLayer of region ids, 0 = none, same geometry); `region_centroids` maps region id ->
-        (x, y). Sides whose approach point is never free are left out."""
-        if not occupancy.same_geometry(labels):
-            raise ValueError("region labels (%r cells) and map (%r cells) do not share one grid"
-                             % (labels.data.shape, occupancy.data.shape))
+        `labels` (GridLayer of region ids, 0 = none; its own geometry: the map may have grown since it was
+        segmented); `region_centroids` maps region id -> (x, y). Sides whose approach point is never free,
+        or that lie in no region, are left out."""
         p = self.params
         free = (occupancy.data >= 0) & (occupancy.data < p.free_threshold)
         # Distance (m) from every cell to the nearest cell that is not known free.
@@ -127,7 +121,8 @@ class ApproachNodeBuilder:
                     x, y = obj.x + c * lx - s * ly, obj.y + s * lx + c * ly
                     row, col = occupancy.cell(x, y)
                     if _inside(occupancy, row, col) and clearance[row, col] >= p.clearance:
-                        regions = self._linked_regions(labels, clearance, row, col, x, y, region_centroids)
+                        regions = self._linked_regions(labels, 2.0 * float(clearance[row, col]), x, y,
+                                                       region_centroids)
                         if regions:
                             nodes.append(ApproachNode(self.node_id(obj.id, side), obj.id, side, x, y, standoff,
                                                       regions))
@@ -135,17 +130,19 @@ class ApproachNodeBuilder:
                     standoff += p.standoff_step
         return nodes
 
-    def _linked_regions(self, labels, clearance, row, col, x, y, region_centroids):
+    def _linked_regions(self, labels, capacity, x, y, region_centroids):
+        row, col = labels.cell(x, y)
         reach = int(math.ceil(self.params.link_distance / labels.resolution))
         r0, r1 = max(0, row - reach), min(labels.data.shape[0], row + reach + 1)
         c0, c1 = max(0, col - reach), min(labels.data.shape[1], col + reach + 1)
-        window = labels.data[r0:r1, c0:c1]
-        rows, cols = np.mgrid[r0:r1, c0:c1]
-        near = np.hypot(rows - row, cols - col) * labels.resolution <= self.params.link_distance
-        candidates = set(int(v) for v in np.unique(window[near & (window > 0)]))
-        own = int(labels.data[row, col])
+        candidates = set()
+        if r0 < r1 and c0 < c1:
+            window = labels.data[r0:r1, c0:c1]
+            rows, cols = np.mgrid[r0:r1, c0:c1]
+            near = np.hypot(rows - row, cols - col) * labels.resolution <= self.params.link_distance
+            candidates = set(int(v) for v in np.unique(window[near & (window > 0)]))
+        own = int(labels.data[row, col]) if _inside(labels, row, col) else 0
         linked = []
-        capacity = 2.0 * float(clearance[row, col])
         for region_id in sorted(candidates | ({own} if own > 0 else set())):
             if region_id not in region_centroids:
                 continue

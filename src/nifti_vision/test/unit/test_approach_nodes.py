@@ -68,6 +68,19 @@ def test_side_against_a_wall_grows_standoff_or_is_left_out():
     assert back.standoff > 1.0 and back.x < 6.8 - 0.45
 
 
+def test_labels_on_a_smaller_older_grid_are_looked_up_by_position():
+    occupancy, labels = _room()
+    # Labels of an earlier, smaller map: only x >= 5 m, with its own origin; region 2 from x = 10 m.
+    old = GridLayer(labels.data[:, 50:].copy(), 0.1, (5.0, 0.0))
+    nodes = ApproachNodeBuilder().build([ObjectPose("car_1", "car", 10.0, 5.0, 0.0)], occupancy, old, CENTROIDS)
+    by_side = {n.side: n for n in nodes}
+    assert [r[0] for r in by_side["back"].regions] == [1]
+    assert [r[0] for r in by_side["front"].regions] == [2]
+    # Outside the old grid there is no region to link to: that side is left out.
+    nodes = ApproachNodeBuilder().build([ObjectPose("car_1", "car", 5.0, 5.0, 0.0)], occupancy, old, CENTROIDS)
+    assert "back" not in {n.side for n in nodes}
+
+
 def test_unknown_space_is_not_free():
     occupancy, labels = _room()
     occupancy.data[:, 125:] = -1  # x >= 12.5 m: the front point (13.1 m and beyond) is unknown
@@ -91,8 +104,6 @@ def test_bad_input_is_rejected():
     occupancy, labels = _room()
     with pytest.raises(ValueError, match="non-finite"):
         ApproachNodeBuilder().build([ObjectPose("car_1", "car", float("nan"), 5.0, 0.0)], occupancy, labels, {})
-    with pytest.raises(ValueError, match="share one grid"):
-        ApproachNodeBuilder().build([], occupancy, GridLayer(labels.data[:10], 0.1, (0.0, 0.0)), {})
     with pytest.raises(ValueError, match="max_standoff"):
         ApproachParams(standoff=2.0, max_standoff=1.0).validate()
     with pytest.raises(ValueError, match="2D"):

@@ -1,0 +1,3 @@
+# The plans the planner has finished (succeeded, failed or cancelled), oldest first, bounded.
+Header header
+Plan[] plans

@@ -1,0 +1,397 @@
+#include <gtest/gtest.h>
+
+#include <Eigen/Eigenvalues>
+
+#include <cmath>
+#include <limits>
+#include <random>
+#include <set>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "nifti_vision/bearing_localizer.h"
+
+using nifti_vision::BearingLocalizer;
+using nifti_vision::Detection;
+using nifti_vision::LocalizedObject;
+using nifti_vision::LocalizeResult;
+using nifti_vision::LocalizerOptions;
+using nifti_vision::ObjectMap;
+using nifti_vision::Side;
+
+namespace {
+
+constexpr double kDeg = M_PI / 180.0;
+
+struct Truth {
+  std::string label;
+  Eigen::Vector3d position;
+};
+
+Eigen::Vector3d bearing(double az, double el) {
+  return Eigen::Vector3d(std::cos(el) * std::cos(az), std::cos(el) * std::sin(az), std::sin(el));
+}
+
+// Cameras (0.8 m high) every `step` m along y = 10 from x = -5 to 35; every camera within 3..20 m of an
+// object sees it, with `noise` rad on azimuth and elevation; then outliers (random azimuth, elevation
+// within +-0.2 rad, random camera, random label of the scene) until they are `outliers` of the total.
+std::vector<Detection> scene(const std::vector<Truth>& truth, double noise, double outliers, unsigned seed,
+                             double step = 0.25, Side side = Side::kUnknown) {
+  std::mt19937 rng(seed);
+  std::normal_distribution<double> gauss(0.0, noise);
+  std::uniform_real_distribution<double> uni(0.0, 1.0);
+  std::vector<Eigen::Vector3d> cams;
+  for (double x = -5.0; x <= 35.0; x += step) cams.emplace_back(x, 10.0, 0.8);
+  std::vector<Detection> dets;
+  for (const auto& cam : cams) {
+    for (const auto& t : truth) {
+      const Eigen::Vector3d v = t.position - cam;
+      if (v.norm() < 3.0 || v.norm() > 20.0) continue;
+      const double az = std::atan2(v.y(), v.x()) + gauss(rng);
+      const double el = std::atan2(v.z(), std::hypot(v.x(), v.y())) + gauss(rng);
+      Detection d;
+      d.origin = cam;
+      d.direction = bearing(az, el);
+      d.label = t.label;
+      d.confidence = 0.8;
+      d.side = side;
+      dets.push_back(d);
+    }
+  }
+  const std::size_t inliers = dets.size();
+  const std::size_t extra = static_cast<std::size_t>(std::round(inliers * outliers / (1.0 - outliers)));
+  for (std::size_t k = 0; k < extra; ++k) {
+    Detection d;
+    d.origin = cams[static_cast<std::size_t>(uni(rng) * cams.size()) % cams.size()];
+    d.direction = bearing(2.0 * M_PI * uni(rng), 0.4 * (uni(rng) - 0.5));
+    d.label = truth[static_cast<std::size_t>(uni(rng) * truth.size()) % truth.size()].label;
+    d.confidence = 0.3;
+    dets.push_back(d);
+  }
+  std::shuffle(dets.begin(), dets.end(), rng);
+  return dets;
+}
+
+std::vector<Truth> fiveObjects() {
+  return {{"car", {5.0, 4.0, 0.75}},
+          {"car", {12.0, 16.0, 0.75}},
+          {"car", {25.0, 5.0, 0.75}},
+          {"container", {18.0, 3.0, 1.3}},
+          {"container", {30.0, 15.0, 1.3}}};
+}
+
+// Every true object matched by exactly one estimate of its label within `tol`; no other estimate.
+void expectRecovered(const std::vector<Truth>& truth, const std::vector<LocalizedObject>& found, double tol) {
+  std::ostringstream list;
+  for (const auto& f : found) list << "\n  " << f.label << " " << f.position.transpose() << " support " << f.support.size();
+  ASSERT_EQ(found.size(), truth.size()) << "phantom or missed objects:" << list.str();
+  std::set<std::size_t> matched;
+  for (const auto& t : truth) {
+    double nearest = std::numeric_limits<double>::infinity();
+    std::size_t which = found.size();
+    for (std::size_t k = 0; k < found.size(); ++k) {
+      if (found[k].label != t.label) continue;
+      const double e = (found[k].position - t.position).norm();
+      if (e < nearest) {
+        nearest = e;
+        which = k;
+      }
+    }
+    EXPECT_LT(nearest, tol) << t.label << " at " << t.position.transpose();
+    EXPECT_TRUE(matched.insert(which).second) << "two true objects matched one estimate";
+  }
+}
+
+}  // namespace
+
+TEST(BearingLocalizer, RecoversObjectsAmongOutliersWithoutPhantoms) {
+  const auto truth = fiveObjects();
+  for (unsigned seed : {1u, 2u, 3u}) {
+    const auto dets = scene(truth, 0.5 * kDeg, 0.3, seed);
+    const LocalizeResult r = BearingLocalizer().localize(dets);
+    expectRecovered(truth, r.objects, 0.1);
+    EXPECT_EQ(r.dropped, 0u);
+    std::size_t used = 0;
+    for (const auto& o : r.objects) {
+      used += o.support.size();
+      EXPECT_GE(o.support.size(), 10u);
+      EXPECT_LT(o.rms_angle, 2.0 * kDeg);
+      // Symmetric positive definite covariance, and the estimate within a few sigma of the truth.
+      EXPECT_LT((o.covariance - o.covariance.transpose()).norm(), 1e-12);
+      Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(o.covariance);
+      EXPECT_GT(eig.eigenvalues()(0), 0.0);
+      EXPECT_LT(std::sqrt(o.covariance.trace()), 0.1);
+    }
+    EXPECT_EQ(used + r.unused.size(), dets.size());
+  }
+}
+
+TEST(BearingLocalizer, GroundPlaneModeAlsoRecoversObjects) {
+  const auto truth = fiveObjects();
+  // The ground projection loses the elevation that rejects outliers in 3D: random rays meet more often,
+  // so it needs a tighter cone (3.4 sigma here) and a larger D_min against phantoms.
+  LocalizerOptions opt;
+  opt.ground_plane = true;
+  opt.angle_threshold = 0.03;
+  opt.min_detections = 15;
+  const auto dets = scene(truth, 0.5 * kDeg, 0.3, 4);
+  const LocalizeResult r = BearingLocalizer(opt).localize(dets);
+  expectRecovered(truth, r.objects, 0.1);
+}
+
+TEST(BearingLocalizer, DistanceTestAloneWorks) {
+  const auto truth = fiveObjects();
+  LocalizerOptions opt;
+  // Every ray from a camera within distance_threshold of a point passes near it: keep points farther.
+  opt.angle_threshold = 0.0;
+  opt.distance_threshold = 0.5;
+  opt.min_range = 3.0;
+  opt.min_detections = 15;
+  const auto dets = scene(truth, 0.3 * kDeg, 0.3, 5);
+  const LocalizeResult r = BearingLocalizer(opt).localize(dets);
+  expectRecovered(truth, r.objects, 0.1);
+}
+
+TEST(BearingLocalizer, ReproducibleWithASeed) {
+  const auto dets = scene(fiveObjects(), 0.5 * kDeg, 0.3, 6);
+  const LocalizeResult a = BearingLocalizer().localize(dets), b = BearingLocalizer().localize(dets);
+  ASSERT_EQ(a.objects.size(), b.objects.size());
+  for (std::size_t k = 0; k < a.objects.size(); ++k) {
+    EXPECT_EQ(a.objects[k].position, b.objects[k].position);
+    EXPECT_EQ(a.objects[k].support, b.objects[k].support);
+  }
+}
+
+TEST(BearingLocalizer, PresampledScoringMatchesFullScoring) {
+  // Same objects whether hypotheses are pre-scored on a sample or all evaluated in full (the paper).
+  const auto truth = fiveObjects();
+  const auto dets = scene(truth, 0.5 * kDeg, 0.3, 7);
+  LocalizerOptions full;
+  full.sample_size = 0;
+  LocalizerOptions sampled;
+  sampled.sample_size = 100;
+  expectRecovered(truth, BearingLocalizer(full).localize(dets).objects, 0.1);
+  expectRecovered(truth, BearingLocalizer(sampled).localize(dets).objects, 0.1);
+}
+
+TEST(BearingLocalizer, LabelsNeverMix) {
+  // 8 car and 8 container rays through one point: 16 would make an object, neither label alone does.
+  std::vector<Detection> dets;
+  const Eigen::Vector3d p(10.0, 5.0, 0.75);
+  for (int k = 0; k < 16; ++k) {
+    Detection d;
+    d.origin = Eigen::Vector3d(2.0 * k - 5.0, 0.0, 0.8);
+    d.direction = (p - d.origin).normalized();
+    d.label = k % 2 ? "car" : "container";
+    dets.push_back(d);
+  }
+  LocalizerOptions opt;
+  opt.min_detections = 10;
+  EXPECT_TRUE(BearingLocalizer(opt).localize(dets).objects.empty());
+  opt.min_detections = 8;
+  const auto r = BearingLocalizer(opt).localize(dets);
+  ASSERT_EQ(r.objects.size(), 2u);
+  for (const auto& o : r.objects) {
+    EXPECT_LT((o.position - p).norm(), 1e-6);
+    for (std::size_t k : o.support) EXPECT_EQ(dets[k].label, o.label);
+  }
+}
+
+TEST(BearingLocalizer, DegenerateInputGivesNoObject) {
+  const BearingLocalizer loc;
+  EXPECT_TRUE(loc.localize({}).objects.empty());
+
+  // Parallel rays from many cameras.
+  std::vector<Detection> parallel;
+  for (int k = 0; k < 50; ++k) {
+    Detection d;
+    d.origin = Eigen::Vector3d(0.0, 0.2 * k, 0.8);
+    d.direction = Eigen::Vector3d(1.0, 0.0, 0.0);
+    d.label = "car";
+    parallel.push_back(d);
+  }
+  LocalizeResult r = loc.localize(parallel);
+  EXPECT_TRUE(r.objects.empty());
+  EXPECT_EQ(r.unused.size(), 50u);
+
+  // Rays through one point, but fewer than D_min.
+  std::vector<Detection> few;
+  const Eigen::Vector3d p(10.0, 5.0, 0.75);
+  for (int k = 0; k < 9; ++k) {
+    Detection d;
+    d.origin = Eigen::Vector3d(2.0 * k, 0.0, 0.8);
+    d.direction = (p - d.origin).normalized();
+    d.label = "car";
+    few.push_back(d);
+  }
+  EXPECT_TRUE(loc.localize(few).objects.empty());
+
+  // A point behind every camera is no object.
+  std::vector<Detection> behind = few;
+  for (auto& d : behind) d.direction = -d.direction;
+  behind.push_back(behind.front());
+  EXPECT_TRUE(loc.localize(behind).objects.empty());
+
+  // Bad numbers are dropped and counted, the rest still works.
+  const double nan = std::numeric_limits<double>::quiet_NaN(), inf = std::numeric_limits<double>::infinity();
+  std::vector<Detection> bad = few;
+  Detection d = few.front();
+  d.direction = Eigen::Vector3d(nan, 0.0, 0.0);
+  bad.push_back(d);
+  d.direction = Eigen::Vector3d(inf, 1.0, 0.0);
+  bad.push_back(d);
+  d.direction = Eigen::Vector3d::Zero();
+  bad.push_back(d);
+  d = few.front();
+  d.origin.x() = nan;
+  bad.push_back(d);
+  d = few.front();
+  d.confidence = nan;
+  bad.push_back(d);
+  r = loc.localize(bad);
+  EXPECT_EQ(r.dropped, 5u);
+  EXPECT_TRUE(r.objects.empty());
+  EXPECT_EQ(r.unused.size(), 9u);
+  Detection tenth;
+  tenth.origin = Eigen::Vector3d(19.0, -1.0, 0.8);
+  tenth.direction = 3.0 * (p - tenth.origin).normalized();  // not unit: normalised
+  tenth.label = "car";
+  bad.push_back(tenth);
+  r = loc.localize(bad);
+  EXPECT_EQ(r.dropped, 5u);
+  ASSERT_EQ(r.objects.size(), 1u);
+  EXPECT_LT((r.objects[0].position - p).norm(), 1e-6);
+  EXPECT_EQ(r.objects[0].support.size(), 10u);
+  EXPECT_TRUE(r.unused.empty());
+
+  // Only NaNs.
+  std::vector<Detection> nans(20, d);
+  for (auto& x : nans) x.origin = Eigen::Vector3d(nan, nan, nan);
+  r = loc.localize(nans);
+  EXPECT_EQ(r.dropped, 20u);
+  EXPECT_TRUE(r.objects.empty());
+}
+
+TEST(BearingLocalizer, InvalidOptionsThrow) {
+  LocalizerOptions o;
+  o.min_detections = 1;
+  EXPECT_THROW(BearingLocalizer{o}, std::invalid_argument);
+  o = LocalizerOptions();
+  o.angle_threshold = 0.0;
+  o.distance_threshold = 0.0;
+  EXPECT_THROW(BearingLocalizer{o}, std::invalid_argument);
+  o = LocalizerOptions();
+  o.max_range = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_THROW(BearingLocalizer{o}, std::invalid_argument);
+  EXPECT_THROW(ObjectMap(0.0), std::invalid_argument);
+  EXPECT_THROW(nifti_vision::parseSide("top"), std::invalid_argument);
+  EXPECT_EQ(nifti_vision::parseSide("Back"), Side::kBack);
+}
+
+TEST(BearingLocalizer, YawFromTheBackSide) {
+  // A car facing yaw 0.3 rad, seen from behind: cameras on an arc behind it, 8..15 m away.
+  const double yaw = 0.3;
+  const Eigen::Vector3d car(10.0, 5.0, 0.75);
+  std::mt19937 rng(3);
+  std::normal_distribution<double> gauss(0.0, 0.5 * kDeg);
+  std::vector<Detection> dets;
+  for (int k = 0; k < 40; ++k) {
+    const double a = yaw + M_PI + (k % 20 - 10) * 3.0 * kDeg;  // behind the car +-30 deg
+    const double range = 8.0 + (k % 8);
+    Detection d;
+    d.origin = car + range * Eigen::Vector3d(std::cos(a), std::sin(a), 0.0);
+    d.origin.z() = 0.8;
+    const Eigen::Vector3d v = car - d.origin;
+    d.direction = bearing(std::atan2(v.y(), v.x()) + gauss(rng), std::atan2(v.z(), v.head<2>().norm()) + gauss(rng));
+    d.label = "car";
+    d.side = Side::kBack;
+    dets.push_back(d);
+  }
+  LocalizeResult r = BearingLocalizer().localize(dets);
+  ASSERT_EQ(r.objects.size(), 1u);
+  EXPECT_TRUE(r.objects[0].yaw_known);
+  EXPECT_NEAR(std::remainder(r.objects[0].yaw - yaw, 2.0 * M_PI), 0.0, 3.0 * kDeg);
+
+  for (auto& d : dets) d.side = Side::kFront;
+  r = BearingLocalizer().localize(dets);
+  ASSERT_EQ(r.objects.size(), 1u);
+  EXPECT_NEAR(std::remainder(r.objects[0].yaw - yaw - M_PI, 2.0 * M_PI), 0.0, 3.0 * kDeg);
+
+  for (auto& d : dets) d.side = Side::kLeft;  // its left side faces the cameras: it faces 90 deg further
+  r = BearingLocalizer().localize(dets);
+  EXPECT_NEAR(std::remainder(r.objects[0].yaw - (yaw + M_PI / 2), 2.0 * M_PI), 0.0, 3.0 * kDeg);
+
+  for (auto& d : dets) d.side = Side::kUnknown;
+  r = BearingLocalizer().localize(dets);
+  ASSERT_EQ(r.objects.size(), 1u);
+  EXPECT_FALSE(r.objects[0].yaw_known);
+
+  // Half back, half front: contradictory, flagged unknown.
+  for (std::size_t k = 0; k < dets.size(); ++k) dets[k].side = k % 2 ? Side::kBack : Side::kFront;
+  r = BearingLocalizer().localize(dets);
+  ASSERT_EQ(r.objects.size(), 1u);
+  EXPECT_FALSE(r.objects[0].yaw_known);
+}
+
+TEST(ObjectMap, AssociationKeepsIds) {
+  const auto truth = fiveObjects();
+  const BearingLocalizer loc;
+  ObjectMap map(2.0);
+  const auto first = loc.localize(scene(truth, 0.5 * kDeg, 0.3, 11, 0.5)).objects;
+  ASSERT_EQ(first.size(), 5u);
+  const auto ids1 = map.update(first);
+  std::set<std::string> unique(ids1.begin(), ids1.end());
+  EXPECT_EQ(unique.size(), 5u);
+  EXPECT_TRUE(unique.count("car_1") && unique.count("car_2") && unique.count("car_3"));
+  EXPECT_TRUE(unique.count("container_1") && unique.count("container_2"));
+
+  // A second, independent run of the same scene: same ids, support summed, still accurate.
+  const auto second = loc.localize(scene(truth, 0.5 * kDeg, 0.3, 12, 0.5)).objects;
+  ASSERT_EQ(second.size(), 5u);
+  const auto ids2 = map.update(second);
+  ASSERT_EQ(map.objects().size(), 5u);
+  for (std::size_t k = 0; k < second.size(); ++k) {
+    for (std::size_t j = 0; j < first.size(); ++j) {
+      if ((first[j].position - second[k].position).norm() < 0.5) {
+        EXPECT_EQ(ids2[k], ids1[j]);
+      }
+    }
+  }
+  for (const auto& obj : map.objects()) {
+    EXPECT_EQ(obj.updates, 2);
+    bool near = false;
+    for (const auto& t : truth) near |= t.label == obj.label && (t.position - obj.position).norm() < 0.1;
+    EXPECT_TRUE(near) << obj.id;
+  }
+
+  // Support-weighted mean and summed support; a far one is new; another label never associates.
+  ObjectMap m(2.0);
+  LocalizedObject a;
+  a.label = "car";
+  a.position = Eigen::Vector3d(0.0, 0.0, 0.0);
+  a.covariance = Eigen::Matrix3d::Identity() * 0.04;
+  a.support = {0, 1, 2};
+  LocalizedObject b = a;
+  b.position = Eigen::Vector3d(1.0, 0.0, 0.0);
+  b.support = {3};
+  LocalizedObject c = a;
+  c.position = Eigen::Vector3d(10.0, 0.0, 0.0);
+  LocalizedObject e = a;
+  e.label = "container";
+  const auto ids = m.update({a, b, c, e});
+  EXPECT_EQ(ids, (std::vector<std::string>{"car_1", "car_1", "car_2", "container_1"}));
+  EXPECT_NEAR(m.objects()[0].position.x(), 0.25, 1e-12);
+  EXPECT_EQ(m.objects()[0].support, 4u);
+  EXPECT_NEAR(m.objects()[0].covariance(0, 0), (9.0 * 0.04 + 0.04) / 16.0, 1e-12);
+  LocalizedObject bad = a;
+  bad.position.x() = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_THROW(m.update({a, bad}), std::invalid_argument);
+  EXPECT_EQ(m.objects()[0].support, 4u);  // nothing merged from a rejected batch
+}
+
+int main(int argc, char** argv) {
+  testing::InitGoogleTest(&argc, argv);
+  return RUN_ALL_TESTS();
+}
