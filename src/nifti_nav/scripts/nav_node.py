@@ -13,7 +13,8 @@ laser check of the arc ahead: the simulated robot's 0.35 m plus 5 cm for its uns
 ~inflation_radius 1.0 m, ~unknown_traversable false, ~control_rate 10 Hz, ~max_linear 0.5 m/s,
 ~max_angular 1.0 rad/s, ~max_linear_accel 0.5 m/s^2, ~max_angular_accel 1.5 rad/s^2, ~lookahead 0.6 m,
 ~goal_tolerance 0.25 m, ~default_timeout 120 s, ~replan_period 2.0 s, ~blocked_horizon 1.0 s (capped at the
-path length left), ~max_recoveries 2, ~frontier_min_size 5 cells, ~frontier_timeout 90 s,
+path length left), ~max_recoveries 2, ~frontier_min_size 5 cells, ~frontier_timeout 90 s, ~node_goal_radius
+2.0 m (GotoNode drives to the free point nearest the node's centroid within this),
 ~footprint_clearing_radius (robot_radius + 0.15 m: unknown cells this close to the robot count as free),
 ~map_frame map, ~base_frame base_link.
 """
@@ -37,7 +38,7 @@ from nifti_msgs.msg import (Collision, ExploreAction, ExploreFeedback, ExploreRe
 from nifti_nav.costmap import CostmapParams, build_costmap
 from nifti_nav.follower import PurePursuit, scan_blocked
 from nifti_nav.frontiers import choose_frontier, find_frontiers
-from nifti_nav.planner import plan
+from nifti_nav.planner import nearest_free_point, plan
 from nifti_nav.primitives import motion_is_free, plan_motion
 
 # Outcome codes shared by GotoPose and GotoNode.
@@ -76,6 +77,7 @@ class NavNode:
         self.max_recoveries = int(p("max_recoveries", 2))
         self.frontier_min_size = int(p("frontier_min_size", 5))
         self.frontier_timeout = float(p("frontier_timeout", 90.0))
+        self.node_goal_radius = float(p("node_goal_radius", 2.0))
         self.map_frame = p("map_frame", "map")
         self.base_frame = p("base_frame", "base_link")
 
@@ -400,8 +402,14 @@ class NavNode:
                 self.finish_goto(server, result, GotoNodeResult.UNKNOWN_NODE,
                                  "node %d is not in the topological graph" % goal.node_id)
                 return
-            outcome, reason = self.drive_to((node.centroid.x, node.centroid.y), goal.timeout,
-                                            server.is_preempt_requested, self.goto_feedback(server, GotoNodeFeedback))
+            # A region's centroid may lie in the inflated zone (or outside an L-shaped region): drive to the
+            # nearest free point instead.
+            target = (node.centroid.x, node.centroid.y)
+            costmap = self.current_costmap(self.robot_pose())
+            if costmap is not None:
+                target = nearest_free_point(costmap, target, self.node_goal_radius) or target
+            outcome, reason = self.drive_to(target, goal.timeout, server.is_preempt_requested,
+                                            self.goto_feedback(server, GotoNodeFeedback))
             self.finish_goto(server, result, outcome, reason)
         finally:
             self.motion_lock.release()

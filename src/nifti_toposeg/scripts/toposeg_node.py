@@ -63,6 +63,7 @@ class ToposegNode:
         self.lock = threading.Lock()
         self.latest_map = None
         self.pending_area = 0.0
+        self.nodes_seen = False
         self.result = None
         self.graph_pub = rospy.Publisher("topological_graph", TopologicalGraph, queue_size=1, latch=True)
         self.labels_pub = rospy.Publisher("region_labels", RegionLabelMap, queue_size=1, latch=True)
@@ -75,9 +76,14 @@ class ToposegNode:
     def on_map(self, msg):
         with self.lock:
             self.latest_map = msg
+            # Nodes may come before the first map (both latched): segment as soon as both are there.
+            waiting = self.result is None and self.nodes_seen
+        if waiting:
+            self.segment(msg)
 
     def on_nodes(self, msg):
         with self.lock:
+            self.nodes_seen = True
             self.pending_area += msg.updated_free_area
             first = self.result is None
             if self.latest_map is None or (not first and self.pending_area < self.params.obs_threshold):

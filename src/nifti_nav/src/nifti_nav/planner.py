@@ -143,6 +143,21 @@ def _nearest_non_lethal_cell(costmap, row, col, max_distance_m):
     return int(candidates[best, 0]), int(candidates[best, 1])
 
 
+def nearest_free_point(costmap, xy, max_distance_m):
+    """The centre of the non-lethal cell closest to world point xy within max_distance_m (xy itself when it is
+    free), or None: a goal for a place, such as a region's centroid, that may lie in the inflated zone."""
+    row, col = costmap.world_to_cell(*xy)
+    if costmap.contains_cell(row, col) and not costmap.lethal[row, col]:
+        return tuple(xy)
+    row = min(max(row, 0), costmap.shape[0] - 1)
+    col = min(max(col, 0), costmap.shape[1] - 1)
+    cell = _nearest_non_lethal_cell(costmap, row, col, max_distance_m)
+    if cell is None:
+        return None
+    x, y = costmap.cell_to_world(*cell)
+    return (x, y) if math.hypot(x - xy[0], y - xy[1]) <= max_distance_m + costmap.resolution else None
+
+
 def plan(costmap, start_xy, goal_xy, smooth=False):
     """Plans a path from start_xy to goal_xy (world metres) on the costmap.
 

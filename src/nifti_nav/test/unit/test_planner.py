@@ -130,3 +130,16 @@ def test_smooth_path_shortcuts_with_line_of_sight(free_grid):
     # Straight start to goal would cross the wall.
     assert not line_of_sight(costmap, smoothed[0], smoothed[-1])
     assert plan(costmap, (1.0, 1.0), (5.0, 1.0), smooth=True).path == smoothed
+
+
+def test_nearest_free_point_moves_a_goal_out_of_the_inflation(free_grid):
+    from nifti_nav.planner import nearest_free_point
+
+    grid = free_grid(60, 60)
+    grid[:, 30] = 100  # a wall at x = 1.5 m
+    costmap = build_costmap(grid, 0.05, (0.0, 0.0))
+    assert nearest_free_point(costmap, (0.5, 1.0), 1.0) == (0.5, 1.0)
+    x, y = nearest_free_point(costmap, (1.52, 1.0), 1.0)
+    assert not costmap.is_lethal_point(x, y) and abs(y - 1.0) < 0.05
+    assert abs(x - 1.52) <= costmap.params.robot_radius + 0.1
+    assert nearest_free_point(costmap, (1.52, 1.0), 0.1) is None
