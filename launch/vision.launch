@@ -5,8 +5,12 @@
      Teach an instance: rosservice call /vision/learn_instance "{label: container, box: {x_offset: 500,
      y_offset: 100, width: 40, height: 40}}". Parameters: the nodes' docstrings and bearing_localizer.h. -->
 <launch>
-  <arg name="d_min" default="10"/>
-  <node pkg="nifti_vision" type="detector_node.py" name="vision" output="screen"/>
+  <arg name="d_min" default="20"/>
+  <!-- where learnt instances are kept across runs (relative: in ROS_HOME); "" keeps none -->
+  <arg name="instances_file" default="nifti_vision_instances.npz"/>
+  <node pkg="nifti_vision" type="detector_node.py" name="vision" output="screen">
+    <param name="instances_file" value="$(arg instances_file)"/>
+  </node>
   <node pkg="nodelet" type="nodelet" name="vision_manager" args="manager" output="screen"/>
   <node pkg="nodelet" type="nodelet" name="localizer" args="load nifti_vision/LocalizerNodelet vision_manager"
         output="screen">

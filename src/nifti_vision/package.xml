@@ -13,6 +13,7 @@
   <depend>nodelet</depend>
   <depend>pluginlib</depend>
   <depend>geometry_msgs</depend>
+  <depend>nav_msgs</depend>
   <depend>visualization_msgs</depend>
   <depend>diagnostic_msgs</depend>
   <depend>nifti_msgs</depend>
@@ -21,7 +22,6 @@
   <exec_depend>rospy</exec_depend>
   <exec_depend>tf2_ros</exec_depend>
   <exec_depend>sensor_msgs</exec_depend>
-  <exec_depend>nav_msgs</exec_depend>
   <exec_depend>cv_bridge</exec_depend>
   <exec_depend>nifti_sim</exec_depend>
   <exec_depend>python3-numpy</exec_depend>

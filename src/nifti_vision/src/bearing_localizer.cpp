@@ -137,6 +137,7 @@ LocalizedObject finish(const Rays& r, const std::vector<std::size_t>& set, const
   double wr2 = 0.0, ang2 = 0.0, conf = 0.0, fx = 0.0, fy = 0.0;
   std::vector<double> heights;
   std::size_t sided = 0;
+  std::size_t side_counts[5] = {0, 0, 0, 0, 0};
   for (std::size_t i : set) {
     const Eigen::Vector3d orig(r.ox[i], r.oy[i], r.oz[i]), d(r.dx[i], r.dy[i], r.dz[i]);
     const Eigen::Vector3d v = p - orig;
@@ -157,6 +158,7 @@ LocalizedObject finish(const Rays& r, const std::vector<std::size_t>& set, const
       fx += std::cos(yaw);
       fy += std::sin(yaw);
       ++sided;
+      ++side_counts[static_cast<int>(det.side)];
     }
   }
   obj.confidence = conf / static_cast<double>(n);
@@ -165,6 +167,7 @@ LocalizedObject finish(const Rays& r, const std::vector<std::size_t>& set, const
       std::hypot(fx, fy) > 1e-12) {
     obj.yaw_known = true;
     obj.yaw = std::atan2(fy, fx);
+    obj.seen_side = static_cast<Side>(std::max_element(side_counts, side_counts + 5) - side_counts);
   }
   if (!o.ground_plane) {
     const double sigma2 = wr2 / std::max(1.0, 2.0 * n - 3.0);
@@ -216,6 +219,7 @@ std::string LocalizerOptions::validate() const {
   std::ostringstream why;
   const bool angle = angle_threshold > 0.0, dist = distance_threshold > 0.0;
   if (min_detections < 2) why << "min_detections must be >= 2; ";
+  if (!(min_baseline >= 0.0 && std::isfinite(min_baseline))) why << "min_baseline must be >= 0; ";
   if (max_iterations < 1) why << "max_iterations must be >= 1; ";
   if (!std::isfinite(angle_threshold) || angle_threshold >= 0.5 * kPi)
     why << "angle_threshold must be finite and below pi/2; ";
@@ -235,6 +239,21 @@ std::string LocalizerOptions::validate() const {
 BearingLocalizer::BearingLocalizer(const LocalizerOptions& options) : options_(options) {
   const std::string why = options_.validate();
   if (!why.empty()) throw std::invalid_argument("invalid localizer options: " + why);
+}
+
+// Largest horizontal distance of the set's camera origins from their mean, doubled: the triangulation
+// baseline (m).
+double baseline(const Rays& r, const std::vector<std::size_t>& set) {
+  double mx = 0.0, my = 0.0;
+  for (std::size_t i : set) {
+    mx += r.ox[i];
+    my += r.oy[i];
+  }
+  mx /= static_cast<double>(set.size());
+  my /= static_cast<double>(set.size());
+  double far = 0.0;
+  for (std::size_t i : set) far = std::max(far, std::hypot(r.ox[i] - mx, r.oy[i] - my));
+  return 2.0 * far;
 }
 
 LocalizeResult BearingLocalizer::localize(const std::vector<Detection>& dets) const {
@@ -323,11 +342,13 @@ LocalizeResult BearingLocalizer::localize(const std::vector<Detection>& dets) co
         }
       }
       if (best.size() < d_min) break;
-      result.objects.push_back(finish(pool, best, best_p, dets, o));
+      // Rays from (nearly) one spot cannot triangulate: such a set is set aside, not accepted or consumed.
+      const bool triangulated = baseline(pool, best) >= o.min_baseline;
+      if (triangulated) result.objects.push_back(finish(pool, best, best_p, dets, o));
       std::vector<bool> taken(n, false);
       for (std::size_t k : best) {
         taken[k] = true;
-        used[pool.input[k]] = true;
+        if (triangulated) used[pool.input[k]] = true;
       }
       Rays rest;
       for (std::size_t k = 0; k < n; ++k)
@@ -410,6 +431,93 @@ std::vector<std::string> ObjectMap::update(const std::vector<LocalizedObject>& e
     ids.push_back(match->id);
   }
   return ids;
+}
+
+Eigen::Vector3d faceToCentre(const LocalizedObject& object, double length, double width) {
+  if (!object.yaw_known) return object.position;
+  const Eigen::Vector3d forward(std::cos(object.yaw), std::sin(object.yaw), 0.0);
+  const Eigen::Vector3d left(-forward.y(), forward.x(), 0.0);
+  switch (object.seen_side) {
+    case Side::kBack: return object.position + 0.5 * length * forward;
+    case Side::kFront: return object.position - 0.5 * length * forward;
+    case Side::kLeft: return object.position - 0.5 * width * left;
+    case Side::kRight: return object.position + 0.5 * width * left;
+    default: return object.position;
+  }
+}
+
+int refineWithMap(const OccupancyView& map, const std::vector<Detection>& detections, const MapRefineOptions& o,
+                  LocalizedObject* object) {
+  if (map.data == nullptr || map.width <= 0 || map.height <= 0 || !(map.resolution > 0.0) || !object->yaw_known)
+    return 0;
+  auto occupied = [&](double x, double y) {
+    const int c = static_cast<int>(std::floor((x - map.origin_x) / map.resolution));
+    const int r = static_cast<int>(std::floor((y - map.origin_y) / map.resolution));
+    return c >= 0 && r >= 0 && c < map.width && r < map.height &&
+           map.data[static_cast<std::size_t>(r) * map.width + c] >= map.occupied_threshold;
+  };
+  const Eigen::Vector2d p(object->position.x(), object->position.y());
+  std::vector<double> hx, hy;
+  Eigen::Vector2d view = Eigen::Vector2d::Zero();
+  for (std::size_t k : object->support) {
+    if (k >= detections.size()) continue;
+    const Detection& d = detections[k];
+    const Eigen::Vector2d origin(d.origin.x(), d.origin.y());
+    Eigen::Vector2d dir(d.direction.x(), d.direction.y());
+    if (dir.norm() < 1e-6) continue;
+    dir.normalize();
+    view += dir;
+    const double range = (p - origin).dot(dir);
+    const double step = 0.5 * map.resolution;
+    for (double t = std::max(0.0, range - o.depth_window); t <= range + o.depth_window; t += step) {
+      const Eigen::Vector2d q = origin + t * dir;
+      if (occupied(q.x(), q.y())) {
+        hx.push_back(q.x());
+        hy.push_back(q.y());
+        break;
+      }
+    }
+  }
+  const int hits = static_cast<int>(hx.size());
+  if (hits < o.min_hits) return 0;
+  auto median = [](std::vector<double> v) {
+    std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
+    return v[v.size() / 2];
+  };
+  const Eigen::Vector2d face(median(hx), median(hy));
+  object->position.x() = face.x();
+  object->position.y() = face.y();
+
+  // The face's direction from the occupied cells around its centre.
+  const int reach = static_cast<int>(std::ceil(o.face_radius / map.resolution));
+  const int fc = static_cast<int>(std::floor((face.x() - map.origin_x) / map.resolution));
+  const int fr = static_cast<int>(std::floor((face.y() - map.origin_y) / map.resolution));
+  std::vector<Eigen::Vector2d> cells;
+  for (int r = std::max(0, fr - reach); r <= std::min(map.height - 1, fr + reach); ++r) {
+    for (int c = std::max(0, fc - reach); c <= std::min(map.width - 1, fc + reach); ++c) {
+      const Eigen::Vector2d q(map.origin_x + (c + 0.5) * map.resolution, map.origin_y + (r + 0.5) * map.resolution);
+      if ((q - face).norm() <= o.face_radius && map.data[static_cast<std::size_t>(r) * map.width + c] >=
+                                                     map.occupied_threshold)
+        cells.push_back(q);
+    }
+  }
+  if (static_cast<int>(cells.size()) < o.min_cells || view.norm() < 1e-9) return hits;
+  Eigen::Vector2d mean = Eigen::Vector2d::Zero();
+  for (const auto& q : cells) mean += q;
+  mean /= static_cast<double>(cells.size());
+  Eigen::Matrix2d cov = Eigen::Matrix2d::Zero();
+  for (const auto& q : cells) cov += (q - mean) * (q - mean).transpose();
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> eig(cov);
+  if (eig.eigenvalues()(1) < o.min_elongation * std::max(eig.eigenvalues()(0), 1e-12)) return hits;
+  const Eigen::Vector2d along = eig.eigenvectors().col(1);
+  Eigen::Vector2d normal(-along.y(), along.x());
+  if (normal.dot(view) < 0.0) normal = -normal;  // pointing away from the cameras, like the rays
+  double yaw = std::atan2(normal.y(), normal.x());
+  if (object->seen_side == Side::kFront) yaw += kPi;
+  if (object->seen_side == Side::kLeft) yaw += 0.5 * kPi;
+  if (object->seen_side == Side::kRight) yaw -= 0.5 * kPi;
+  object->yaw = std::atan2(std::sin(yaw), std::cos(yaw));
+  return hits;
 }
 
 }  // namespace nifti_vision

@@ -73,6 +73,7 @@ PYBIND11_MODULE(_localizer, m) {
       .def_readwrite("min_range", &LocalizerOptions::min_range)
       .def_readwrite("max_range", &LocalizerOptions::max_range)
       .def_readwrite("min_pair_angle", &LocalizerOptions::min_pair_angle)
+      .def_readwrite("min_baseline", &LocalizerOptions::min_baseline)
       .def_readwrite("min_condition", &LocalizerOptions::min_condition)
       .def_readwrite("max_refinements", &LocalizerOptions::max_refinements)
       .def_readwrite("sample_size", &LocalizerOptions::sample_size)

@@ -12,6 +12,7 @@
 //   ~distance_threshold 0.0       m, perpendicular consistency distance (<= 0 disables)
 //   ~min_range 0.2, ~max_range 30.0   m, distance in front of the camera an object may have
 //   ~min_pair_angle 0.1           rad, pairs of nearly parallel rays are skipped
+//   ~min_baseline 1.0             m, camera origins of an object's rays must span this (triangulation)
 //   ~sample_size 400              pre-scoring sample (see bearing_localizer.h)
 //   ~weight_by_range true, ~ground_plane false, ~seed 1
 //   ~association_distance 2.0     m, an estimate this near an object of its label updates it
@@ -19,10 +20,13 @@
 //   ~rate 1.0                     Hz, localizer runs (when new detections came; <= 0: only ~run_every)
 //   ~run_every 100                run as soon as this many new detections arrived (0: only the timer)
 //   ~detector_sides "car_category:back"   detector:side pairs, comma separated (side seen by a detector)
-//   ~box_sizes "car:4.2,1.8,1.5;container:6,2.4,2.6"   label:length,width,height of the marker boxes, m
+//   ~box_sizes "car:4.2,1.8,1.5;container:6,2.4,2.6"   label:length,width,height, m: the marker boxes, and
+//                                 the shift from the face a sided detector saw to the object's centre
 //   ~default_box_size 1.0         m, cube for other labels
+//   ~fit_to_map true              sided objects: depth and face direction from the laser `map` (refineWithMap)
 #include <diagnostic_msgs/KeyValue.h>
 #include <nifti_msgs/BearingDetectionArray.h>
+#include <nav_msgs/OccupancyGrid.h>
 #include <nifti_msgs/LocalizedObjectArray.h>
 #include <nodelet/nodelet.h>
 #include <pluginlib/class_list_macros.hpp>
@@ -112,6 +116,7 @@ class LocalizerNodelet : public nodelet::Nodelet {
     pnh.param("min_range", opt.min_range, opt.min_range);
     pnh.param("max_range", opt.max_range, opt.max_range);
     pnh.param("min_pair_angle", opt.min_pair_angle, opt.min_pair_angle);
+    pnh.param("min_baseline", opt.min_baseline, opt.min_baseline);
     pnh.param("sample_size", opt.sample_size, opt.sample_size);
     pnh.param("weight_by_range", opt.weight_by_range, opt.weight_by_range);
     pnh.param("ground_plane", opt.ground_plane, opt.ground_plane);
@@ -146,11 +151,23 @@ class LocalizerNodelet : public nodelet::Nodelet {
     objects_pub_ = nh.advertise<nifti_msgs::LocalizedObjectArray>("localized_objects", 1, true);
     markers_pub_ = nh.advertise<visualization_msgs::MarkerArray>("localized_objects/markers", 1, true);
     sub_ = nh.subscribe("bearing_detections", 10, &LocalizerNodelet::onDetections, this);
+    pnh.param("fit_to_map", fit_to_map_, true);
+    if (fit_to_map_) map_sub_ = nh.subscribe("map", 1, &LocalizerNodelet::onMap, this);
     publish();  // latched empty list until the first objects
     if (rate > 0.0) timer_ = nh.createTimer(ros::Duration(1.0 / rate), &LocalizerNodelet::onTimer, this);
     NODELET_INFO("localizer: d_min %d, %d iterations, %.3f rad, frame %s, buffer %d, %.2f Hz / every %d",
                  opt.min_detections, opt.max_iterations, opt.angle_threshold, frame_id_.c_str(), buffer_size_,
                  rate, run_every_);
+  }
+
+  void onMap(const nav_msgs::OccupancyGrid::ConstPtr& msg) {
+    if (msg->data.size() != static_cast<std::size_t>(msg->info.width) * msg->info.height ||
+        !(msg->info.resolution > 0.0)) {
+        NODELET_WARN_THROTTLE(10.0, "localizer: malformed map ignored");
+      return;
+    }
+    std::lock_guard<std::mutex> lock(mutex_);
+    grid_ = msg;
   }
 
   void onDetections(const nifti_msgs::BearingDetectionArray::ConstPtr& msg) {
@@ -197,8 +214,23 @@ class LocalizerNodelet : public nodelet::Nodelet {
     fresh_ = 0;
     if (static_cast<int>(buffer_.size()) < localizer_->options().min_detections) return;
     const std::vector<Detection> dets(buffer_.begin(), buffer_.end());
-    const LocalizeResult result = localizer_->localize(dets);
+    LocalizeResult result = localizer_->localize(dets);
     if (result.objects.empty()) return;
+    for (LocalizedObject& obj : result.objects) {  // sided rays meet on the face seen: move to the centre
+      const auto size = box_sizes_.find(obj.label);
+      if (size == box_sizes_.end()) continue;
+      if (grid_) {  // depth and the face's direction from the laser map
+        OccupancyView view;
+        view.data = grid_->data.data();
+        view.width = static_cast<int>(grid_->info.width);
+        view.height = static_cast<int>(grid_->info.height);
+        view.resolution = grid_->info.resolution;
+        view.origin_x = grid_->info.origin.position.x;
+        view.origin_y = grid_->info.origin.position.y;
+        refineWithMap(view, dets, MapRefineOptions(), &obj);
+      }
+      obj.position = faceToCentre(obj, size->second[0], size->second[1]);
+    }
     map_->update(result.objects);
     std::deque<Detection> rest;
     for (std::size_t k : result.unused) rest.push_back(dets[k]);
@@ -279,7 +311,9 @@ class LocalizerNodelet : public nodelet::Nodelet {
   std::deque<Detection> buffer_;
   std::mutex mutex_;
   ros::Publisher objects_pub_, markers_pub_;
-  ros::Subscriber sub_;
+  ros::Subscriber sub_, map_sub_;
+  nav_msgs::OccupancyGrid::ConstPtr grid_;
+  bool fit_to_map_ = true;
   ros::Timer timer_;
 };
 

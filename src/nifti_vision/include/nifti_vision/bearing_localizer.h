@@ -85,6 +85,8 @@ struct LocalizerOptions {
   double min_range = 0.2;           // m: a point must be at least this far in front of a camera
   double max_range = 30.0;          // m: and at most this far from it
   double min_pair_angle = 0.1;      // rad: pairs of rays closer to parallel are skipped
+  double min_baseline = 1.0;        // m: a consensus whose camera origins span less is not an object (a
+                                    // robot standing still cannot triangulate); its rays stay unused
   double min_condition = 1e-4;      // smallest / largest eigenvalue of A for a least-squares solution
   int max_refinements = 20;         // cap of the refinement loop (>= 1; it stops when the set stops growing)
   int sample_size = 400;            // hypotheses are pre-scored on this many detections when |D| is larger
@@ -104,8 +106,36 @@ struct LocalizedObject {
   double confidence = 0.0;                               // mean confidence of the support
   bool yaw_known = false;
   double yaw = 0.0;           // rad, facing direction when yaw_known
+  Side seen_side = Side::kUnknown;  // the side most sided detections saw (when yaw_known)
   double rms_angle = 0.0;     // rad, rms angle between the support rays and the directions to the position
 };
+
+// The rays of a sided detection meet on the face it saw, not at the object's centre: the centre of a box of
+// `length` x `width` (along its facing axis, across it) seen on `seen_side`. Unchanged when the yaw is unknown.
+Eigen::Vector3d faceToCentre(const LocalizedObject& object, double length, double width);
+
+// A row-major occupancy grid as nav_msgs/OccupancyGrid holds it: -1 unknown, 0..100 occupied probability.
+struct OccupancyView {
+  const std::int8_t* data = nullptr;
+  int width = 0, height = 0;
+  double resolution = 0.05, origin_x = 0.0, origin_y = 0.0;
+  int occupied_threshold = 65, free_threshold = 25;
+};
+
+// Uses the laser map where the camera's rays cannot: depth and the face's direction. Each support ray of a
+// sided object is marched through the map from its origin to the first occupied cell within `depth_window`
+// (m) of the triangulated point; the median of those hits is the seen face's centre (rays from a robot
+// driving towards an object triangulate depth poorly). The occupied cells within `face_radius` of it give
+// the face's direction (principal axis, when at least min_cells and elongated by `min_elongation`), whose
+// normal pointing away from the cameras replaces the yaw for back views (front: towards; left/right views
+// turn it by -+90 deg). Returns the number of rays that hit; the object is unchanged when fewer than
+// min_hits did.
+struct MapRefineOptions {
+  double depth_window = 1.5, face_radius = 0.8, min_elongation = 3.0;
+  int min_hits = 5, min_cells = 8;
+};
+int refineWithMap(const OccupancyView& map, const std::vector<Detection>& detections, const MapRefineOptions& options,
+                  LocalizedObject* object);
 
 struct LocalizeResult {
   std::vector<LocalizedObject> objects;  // in acceptance order (per label, sorted labels)

@@ -27,6 +27,7 @@ class LocalizerOptions:
     min_range: float = 0.2  # m
     max_range: float = 30.0  # m
     min_pair_angle: float = 0.1  # rad
+    min_baseline: float = 1.0  # m
     min_condition: float = 1e-4
     max_refinements: int = 20
     sample_size: int = 400
@@ -52,6 +53,8 @@ class LocalizerOptions:
             why.append("min_range must be >= 0")
         if not math.isfinite(self.max_range) or not self.max_range > self.min_range:
             why.append("max_range must be finite and > min_range")
+        if not (math.isfinite(self.min_baseline) and self.min_baseline >= 0):
+            why.append("min_baseline must be >= 0")
         if not 0 < self.min_pair_angle < 0.5 * math.pi:
             why.append("min_pair_angle must be in (0, pi/2)")
         if not 0 < self.min_condition < 1:
@@ -336,8 +339,10 @@ def localize(origins, directions, labels, sides=None, confidences=None, options=
             p, best = _search(pool, opt, test, stream)
             if len(best) < opt.min_detections:
                 break
-            result.objects.append(_finish(pool, best, p, label, conf, side, origins[:, 2], opt))
-            used[pool.index[best]] = True
+            spread = pool.o[best, :2] - pool.o[best, :2].mean(axis=0)
+            if 2.0 * np.hypot(spread[:, 0], spread[:, 1]).max() >= opt.min_baseline:
+                result.objects.append(_finish(pool, best, p, label, conf, side, origins[:, 2], opt))
+                used[pool.index[best]] = True
             keep = np.ones(len(pool), dtype=bool)
             keep[best] = False
             pool = pool.take(np.flatnonzero(keep))

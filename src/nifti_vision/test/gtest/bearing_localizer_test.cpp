@@ -13,6 +13,10 @@
 
 #include "nifti_vision/bearing_localizer.h"
 
+using nifti_vision::faceToCentre;
+using nifti_vision::MapRefineOptions;
+using nifti_vision::refineWithMap;
+using nifti_vision::OccupancyView;
 using nifti_vision::BearingLocalizer;
 using nifti_vision::Detection;
 using nifti_vision::LocalizedObject;
@@ -333,6 +337,86 @@ TEST(BearingLocalizer, YawFromTheBackSide) {
   r = BearingLocalizer().localize(dets);
   ASSERT_EQ(r.objects.size(), 1u);
   EXPECT_FALSE(r.objects[0].yaw_known);
+}
+
+TEST(BearingLocalizer, FaceSeenIsMovedToTheCentre) {
+  // Rays from behind a 4.2 x 1.8 m car facing yaw 0.3 meet at its rear face centre.
+  const double yaw = 0.3, length = 4.2, width = 1.8;
+  const Eigen::Vector3d centre(10.0, 5.0, 0.75);
+  const Eigen::Vector3d forward(std::cos(yaw), std::sin(yaw), 0.0), left(-std::sin(yaw), std::cos(yaw), 0.0);
+  const Eigen::Vector3d rear = centre - 0.5 * length * forward;
+  std::vector<Detection> dets;
+  for (int k = 0; k < 30; ++k) {
+    const double a = yaw + M_PI + (k % 15 - 7) * 4.0 * kDeg;
+    Detection d;
+    d.origin = rear + (6.0 + k % 5) * Eigen::Vector3d(std::cos(a), std::sin(a), 0.0);
+    d.origin.z() = 0.8;
+    d.direction = (rear - d.origin).normalized();
+    d.label = "car";
+    d.side = Side::kBack;
+    dets.push_back(d);
+  }
+  LocalizeResult r = BearingLocalizer().localize(dets);
+  ASSERT_EQ(r.objects.size(), 1u);
+  EXPECT_EQ(r.objects[0].seen_side, Side::kBack);
+  EXPECT_LT((r.objects[0].position - rear).norm(), 0.05);
+  EXPECT_LT((faceToCentre(r.objects[0], length, width) - centre).norm(), 0.1);
+
+  LocalizedObject seen = r.objects[0];
+  seen.yaw = yaw;
+  seen.position = centre + 0.5 * width * left;
+  seen.seen_side = Side::kLeft;
+  EXPECT_LT((faceToCentre(seen, length, width) - centre).norm(), 1e-9);
+  seen.position = centre + 0.5 * length * forward;
+  seen.seen_side = Side::kFront;
+  EXPECT_LT((faceToCentre(seen, length, width) - centre).norm(), 1e-9);
+  seen.yaw_known = false;
+  EXPECT_EQ(faceToCentre(seen, length, width), seen.position);
+}
+
+TEST(RefineWithMap, DepthAndFaceDirectionFromTheLaserMap) {
+  // A 20 x 20 m map, 0.05 m cells, free except the rear face of a car facing yaw 0.3 (a 1.8 m line).
+  const double res = 0.05, yaw = 0.3;
+  const int n = 400;
+  std::vector<std::int8_t> grid(static_cast<std::size_t>(n) * n, 0);
+  const Eigen::Vector2d rear(10.0, 5.0), across(-std::sin(yaw), std::cos(yaw));
+  for (double u = -0.9; u <= 0.9; u += 0.01) {
+    const Eigen::Vector2d q = rear + u * across;
+    grid[static_cast<std::size_t>(q.y() / res) * n + static_cast<std::size_t>(q.x() / res)] = 100;
+  }
+  OccupancyView view;
+  view.data = grid.data();
+  view.width = view.height = n;
+  view.resolution = res;
+  // Rays from cameras approaching from one side, all through the face centre.
+  std::vector<Detection> dets;
+  LocalizedObject obj;
+  for (int k = 0; k < 12; ++k) {
+    Detection d;
+    d.origin = Eigen::Vector3d(3.0 + 0.3 * k, 3.0 + 0.05 * k, 0.8);
+    d.direction = (Eigen::Vector3d(rear.x(), rear.y(), 0.75) - d.origin).normalized();
+    d.side = Side::kBack;
+    dets.push_back(d);
+    obj.support.push_back(dets.size() - 1);
+  }
+  obj.yaw_known = true;
+  obj.seen_side = Side::kBack;
+  obj.yaw = 0.05;                                   // biased by the one-sided views
+  obj.position = Eigen::Vector3d(9.3, 4.8, 0.75);  // triangulated 0.7 m short
+  EXPECT_EQ(refineWithMap(view, dets, MapRefineOptions(), &obj), 12);
+  EXPECT_LT(std::hypot(obj.position.x() - rear.x(), obj.position.y() - rear.y()), 0.1);
+  EXPECT_NEAR(obj.yaw, yaw, 0.03);
+
+  // No map evidence (all unknown): unchanged; unknown yaw: never refined.
+  std::vector<std::int8_t> unknown(grid.size(), -1);
+  view.data = unknown.data();
+  LocalizedObject same = obj;
+  same.position = Eigen::Vector3d(9.3, 4.8, 0.75);
+  EXPECT_EQ(refineWithMap(view, dets, MapRefineOptions(), &same), 0);
+  EXPECT_EQ(same.position, Eigen::Vector3d(9.3, 4.8, 0.75));
+  view.data = grid.data();
+  same.yaw_known = false;
+  EXPECT_EQ(refineWithMap(view, dets, MapRefineOptions(), &same), 0);
 }
 
 TEST(ObjectMap, AssociationKeepsIds) {
