@@ -16,8 +16,10 @@ laser check of the arc ahead: the simulated robot's 0.35 m plus 5 cm for its uns
 path length left), ~max_recoveries 2, ~frontier_min_size 5 cells, ~frontier_timeout 90 s, ~node_goal_radius
 2.0 m (GotoNode drives to the free point nearest the node's centroid within this),
 ~footprint_clearing_radius (robot_radius + 0.15 m: unknown cells this close to the robot count as free),
-~map_frame map, ~base_frame base_link.
+~scan_memory 3.0 s (laser points kept in the odom frame for the arc check: the sides the laser does not see),
+~map_frame map, ~odom_frame odom, ~base_frame base_link.
 """
+import collections
 import math
 import threading
 
@@ -36,7 +38,7 @@ from nifti_msgs.msg import (Collision, ExploreAction, ExploreFeedback, ExploreRe
                             GotoPoseResult, MoveAction,
                             MoveFeedback, MoveGoal, MoveResult, TopologicalGraph)
 from nifti_nav.costmap import CostmapParams, build_costmap
-from nifti_nav.follower import PurePursuit, scan_blocked
+from nifti_nav.follower import PurePursuit, points_blocked, scan_points
 from nifti_nav.frontiers import choose_frontier, find_frontiers
 from nifti_nav.planner import nearest_free_point, plan
 from nifti_nav.primitives import motion_is_free, plan_motion
@@ -80,6 +82,9 @@ class NavNode:
         self.node_goal_radius = float(p("node_goal_radius", 2.0))
         self.map_frame = p("map_frame", "map")
         self.base_frame = p("base_frame", "base_link")
+        self.odom_frame = p("odom_frame", "odom")
+        self.scan_memory = float(p("scan_memory", 3.0))
+        self.memory = collections.deque()
 
         self.lock = threading.Lock()
         self.motion_lock = threading.Lock()
@@ -225,12 +230,37 @@ class NavNode:
         if scan is None or (v == 0.0 and w == 0.0):
             return False
         horizon = min(self.blocked_horizon, (remaining + 0.1) / max(abs(v), 1e-3))
-        mount = self.sensor_mount(scan.header.frame_id)
-        if mount is None:
+        points = self.remembered_points(scan)
+        if points is None:
             return True  # cannot place the scan: do not drive blind
-        return scan_blocked(np.asarray(scan.ranges), scan.angle_min, scan.angle_increment, v, w,
-                            self.footprint_radius, horizon, scan.range_min, scan.range_max,
-                            sensor_pose=mount)
+        return points_blocked(points, v, w, self.footprint_radius, horizon)
+
+    def remembered_points(self, scan):
+        """Laser points of the last ~scan_memory seconds in the current base_link frame (points that left the
+        forward field of view still guard the robot's sides), or None while the laser cannot be placed."""
+        mount = self.sensor_mount(scan.header.frame_id)
+        try:
+            t = self.tf_buffer.lookup_transform(self.odom_frame, self.base_frame, rospy.Time(0), rospy.Duration(0.1))
+        except (tf2_ros.LookupException, tf2_ros.ConnectivityException, tf2_ros.ExtrapolationException):
+            t = None
+        if mount is None:
+            return None
+        points = scan_points(np.asarray(scan.ranges), scan.angle_min, scan.angle_increment, scan.range_min,
+                             scan.range_max, sensor_pose=mount)
+        if t is None or self.scan_memory <= 0:
+            return points
+        x, y, th = t.transform.translation.x, t.transform.translation.y, yaw_of(t.transform.rotation)
+        now = scan.header.stamp.to_sec()
+        if not self.memory or self.memory[-1][0] < now:
+            c, s = math.cos(th), math.sin(th)  # this scan in odom
+            self.memory.append((now, np.stack([x + c * points[:, 0] - s * points[:, 1],
+                                               y + s * points[:, 0] + c * points[:, 1]], axis=1)))
+        while self.memory and self.memory[0][0] < now - self.scan_memory:
+            self.memory.popleft()
+        every = np.concatenate([p for _, p in self.memory])
+        c, s = math.cos(th), math.sin(th)  # odom -> current base_link
+        dx, dy = every[:, 0] - x, every[:, 1] - y
+        return np.stack([c * dx + s * dy, -s * dx + c * dy], axis=1)
 
     def publish_path(self, path):
         msg = Path()

@@ -163,16 +163,27 @@ def scan_blocked(ranges, angle_min, angle_increment, v, w, robot_radius, horizon
         raise ValueError(f"horizon_s must be a finite number >= 0, got {horizon_s!r}")
     if not all(math.isfinite(value) for value in (angle_min, angle_increment, v, w)):
         raise ValueError("angle_min, angle_increment, v and w must be finite")
+    points = scan_points(ranges, angle_min, angle_increment, range_min, range_max, sensor_pose)
+    return points_blocked(points, v, w, robot_radius, horizon_s)
+
+
+def scan_points(ranges, angle_min, angle_increment, range_min=0.0, range_max=math.inf, sensor_pose=(0.0, 0.0, 0.0)):
+    """Valid laser returns as (N, 2) points in base_link."""
     readings = np.asarray(ranges, dtype=float).ravel()
     angles = angle_min + angle_increment * np.arange(len(readings))
     with np.errstate(invalid="ignore"):
         valid = np.isfinite(readings) & (readings > range_min) & (readings <= range_max)
-    if not valid.any() or abs(v) * horizon_s == 0.0:
-        return False  # no points, or the footprint centre does not move
     sx, sy, syaw = sensor_pose
     beam = angles[valid] + syaw
-    points = np.stack([sx + readings[valid] * np.cos(beam), sy + readings[valid] * np.sin(beam)], axis=1)
+    return np.stack([sx + readings[valid] * np.cos(beam), sy + readings[valid] * np.sin(beam)], axis=1)
 
+
+def points_blocked(points, v, w, robot_radius, horizon_s):
+    """Whether driving at (v, w) for horizon_s brings the round footprint onto one of `points` ((N, 2), base_link);
+    a point only blocks when the motion brings the footprint closer to it (see scan_blocked)."""
+    points = np.asarray(points, dtype=float).reshape(-1, 2)
+    if len(points) == 0 or abs(v) * horizon_s == 0.0:
+        return False
     travel = abs(v) * horizon_s
     samples = int(math.ceil(travel / (0.25 * robot_radius))) + 1
     times = np.linspace(0.0, horizon_s, samples + 1)[1:]
