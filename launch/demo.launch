@@ -1,8 +1,9 @@
 <!-- The default mission, headless: `bash catkin_ws_setup.sh demo` runs this file.
-     What exists so far: the simulator (tunnel_accident), RBPF SLAM building /map, the topological graph of
-     /map, and a scripted waypoint tour of the tunnel that passes behind two crashed cars and enters the first
-     side room. Vision, the planner and dialogue join this file as their packages land.
-     roslaunch launch/demo.launch rviz:=true   shows it in rviz/toposeg.rviz -->
+     The simulator (tunnel_accident), RBPF SLAM building /map, the topological graph of /map, navigation,
+     vision (cars localized, approach nodes in /planner_graph) and the planner (RRN + RSN, idle until a task
+     is posted on /planner/post_task), with a scripted waypoint tour of the tunnel that passes behind two
+     crashed cars and enters the first side room. Dialogue joins this file when it lands.
+     roslaunch launch/demo.launch rviz:=true   shows it in rviz/robot.rviz -->
 <launch>
   <arg name="world" default="tunnel_accident"/>
   <arg name="rate" default="1.0"/>
@@ -13,10 +14,13 @@
     <arg name="rate" value="$(arg rate)"/>
   </include>
   <include file="$(dirname)/toposeg.launch"/>
+  <include file="$(dirname)/nav.launch"/>
+  <include file="$(dirname)/vision.launch"/>
+  <include file="$(dirname)/planner.launch"/>
 
   <!-- Waypoints in the odom frame (the robot's start pose); tuned for tunnel_accident. -->
   <node pkg="nifti_sim" type="teleop.py" name="waypoint_tour" output="screen">
     <rosparam param="waypoints">[[6.0, 0.0], [6.0, 3.5], [18.0, 3.5], [6.0, 3.5], [4.5, 6.0], [4.5, 12.0]]</rosparam>
   </node>
-  <node if="$(arg rviz)" pkg="rviz" type="rviz" name="rviz" args="-d $(dirname)/../rviz/toposeg.rviz"/>
+  <node if="$(arg rviz)" pkg="rviz" type="rviz" name="rviz" args="-d $(dirname)/../rviz/robot.rviz"/>
 </launch>

@@ -1,5 +1,5 @@
 <!-- Simulator + SLAM + topological graph + navigation, no scripted drive: send goals to /nav/goto_pose,
-     /nav/goto_node, /nav/move or /nav/explore (rviz 2D Nav Goal is not wired: use the actions).
+     /nav/goto_node, /nav/move or /nav/explore, or use rviz's 2D Nav Goal (published on /nav/goal).
      roslaunch launch/sim_nav.launch world:=office_rescue rate:=2 -->
 <launch>
   <arg name="world" default="tunnel_accident"/>
@@ -11,5 +11,5 @@
   </include>
   <include file="$(dirname)/toposeg.launch"/>
   <include file="$(dirname)/nav.launch"/>
-  <node if="$(arg rviz)" pkg="rviz" type="rviz" name="rviz" args="-d $(dirname)/../rviz/toposeg.rviz"/>
+  <node if="$(arg rviz)" pkg="rviz" type="rviz" name="rviz" args="-d $(dirname)/../rviz/robot.rviz"/>
 </launch>
