@@ -182,7 +182,8 @@ class ExecutionMonitor:
         if not ok:
             if now - step.succeeded_at < self.effect_grace:
                 return  # perception may lag the action's result by a moment
-            return self._failed(record, step, "%s reported success but %s" % (step.action, why), "effect_not_reached")
+            kind = "graph_changed" if "unknown_node" in why else "effect_not_reached"
+            return self._failed(record, step, "%s reported success but %s" % (step.action, why), kind)
         self.planner.progress(step.action, step.arguments, now, "end")
         step.status, step.reason = SUCCEEDED, reason
         self.log("plan %d: step %d %s done" % (record.plan_id, step.index, step.action))
