@@ -13,4 +13,5 @@ install(DIRECTORY ../../eclipse/ DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION}
 if(CATKIN_ENABLE_TESTING)
   find_package(rostest REQUIRED)
   add_rostest(test/rostest/planner_sim.test)
+  add_rostest(test/rostest/approach_sim.test)
 endif()

@@ -16,7 +16,8 @@ planner/execute_action (nifti_msgs/ExecuteAction).
 Parameters (defaults): ~model_dir (the workspace's eclipse/), ~tick_rate 5.0 Hz, ~replan_limit 2,
 ~deadline_slack 30.0 s, ~history_size 50, ~query_timeout 5.0 s (a hung engine is restarted and its
 knowledge rebuilt), ~min_capacity 0.9 m (narrower passages are not planned through: the robot's width plus a margin),
-~nominal_speed 0.3 m/s (expected durations of drives), ~remap_distance 5.0 m (a task's region that left the graph is followed to the region now
+~nominal_speed 0.3 m/s (expected durations of drives), ~max_offgraph 15.0 m (go_here points this far from
+every region centroid are refused as outside the map; navigation checks the real reachability), ~remap_distance 5.0 m (a task's region that left the graph is followed to the region now
 nearest its place).
 """
 import math
@@ -106,6 +107,7 @@ class ServiceNode:
                                         log=lambda text: rospy.loginfo("rsn: %s", text), remap=self.remap)
         self.engine.set_param("min_capacity", float(p("~min_capacity", 0.9)))
         self.engine.set_param("speed", float(p("~nominal_speed", 0.3)))
+        self.engine.set_param("max_offgraph", float(p("~max_offgraph", 15.0)))
         self.knowledge_revision = None
         self.regions = {}  # region id -> centroid, in the latest graph
         self.places = {}   # every region id seen -> its last centroid (to follow a region that changed id)

@@ -7,7 +7,7 @@ Out (latched): `planner_graph` (nifti_msgs/TopologicalGraph: the regions plus, p
 front/back/left/right of kind KIND_APPROACH with object_id and side, each linked to its region node(s)),
 `planner_graph/markers` (visualization_msgs/MarkerArray).
 
-Parameters (defaults): ~standoff 1.0 m, ~max_standoff 2.5 m, ~standoff_step 0.25 m, ~clearance 0.45 m,
+Parameters (defaults): ~standoff 2.0 m (the camera sees the whole side from there), ~max_standoff 3.5 m, ~standoff_step 0.25 m, ~clearance 0.45 m,
 ~free_threshold 50, ~link_distance 1.0 m, ~id_base 100000 (approach node ids; region ids stay below),
 ~car_size [4.2, 1.8] m, ~container_size [6.0, 2.4] m (length, width).
 """
@@ -37,7 +37,7 @@ def yaw_of(q):
 class ObjectGraphNode:
     def __init__(self):
         p = rospy.get_param
-        params = ApproachParams(standoff=float(p("~standoff", 1.0)), max_standoff=float(p("~max_standoff", 2.5)),
+        params = ApproachParams(standoff=float(p("~standoff", 2.0)), max_standoff=float(p("~max_standoff", 3.5)),
                                 standoff_step=float(p("~standoff_step", 0.25)),
                                 clearance=float(p("~clearance", 0.45)), free_threshold=int(p("~free_threshold", 50)),
                                 link_distance=float(p("~link_distance", 1.0)), id_base=int(p("~id_base", 100000)))

@@ -57,7 +57,7 @@ class ApproachCheck(unittest.TestCase):
         node = wait(back_node, 60, "no back approach node of %s in the planner's graph" % car.id)
         rospy.loginfo("approach_check: %s at (%.2f, %.2f); back approach node %d at (%.2f, %.2f)", car.id,
                       car.pose.position.x, car.pose.position.y, node.id, node.centroid.x, node.centroid.y)
-        self.assertLess(node.centroid.x, CAR_1[0] - 2.1, "the back approach node is not behind the car")
+        self.assertLess(node.centroid.x, CAR_1[0] - 2.1 - 1.0, "the back approach node is not behind the car")
 
         reply = post(TaskRequest(task="approach_object", arguments=[car.id, "back"]))
         self.assertTrue(reply.accepted, reply.reason)

@@ -21,8 +21,8 @@ DEFAULT_SIZES = {"car": (4.2, 1.8), "container": (6.0, 2.4)}
 
 @dataclass
 class ApproachParams:
-    standoff: float = 1.0          # m from the object's surface to the approach point
-    max_standoff: float = 2.5      # m; the stand-off grows up to this when the point is not free
+    standoff: float = 2.0          # m from the object's surface: the camera still sees a whole car's side
+    max_standoff: float = 3.5      # m; the stand-off grows up to this when the point is not free
     standoff_step: float = 0.25    # m
     clearance: float = 0.45        # m of known free space needed around an approach point (robot radius+)
     free_threshold: int = 50       # occupancy values in [0, free_threshold) are free; -1 is unknown
