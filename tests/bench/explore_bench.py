@@ -9,8 +9,9 @@ Explore goal with a --budget s time budget is sent to /nav/explore. Recorded in 
 area of /map over time, against the world's free area reachable from the start (flood fill of the world
 image, objects removed); path length from /ground_truth/odom; /collision messages. Flat JSON keys per world:
 coverage_fraction_<world>, time_to_95_s_<world> (-1 when 95% was never reached), path_length_m_<world>,
-collisions_<world> (target 0). With --plots, a PNG per world: explored area over time and the final map with
-the driven path.
+collisions_<world> (contact events, target 0; collision_messages_<world> counts /collision messages; where
+and at which bearing each happened is kept in the .npz). With --plots, a PNG per world: explored area over
+time and the final map with the driven path and the collisions.
 """
 import argparse
 import json
@@ -68,7 +69,15 @@ def worker(world_name, rate, budget, out_path):
     rospy.Subscriber("/map", OccupancyGrid, lambda m: latest.__setitem__("map", m), queue_size=1, buff_size=1 << 24)
     rospy.Subscriber("/ground_truth/odom", Odometry, lambda m: path.append(
         (m.header.stamp.to_sec(), m.pose.pose.position.x, m.pose.pose.position.y)), queue_size=100)
-    rospy.Subscriber("/collision", Collision, lambda m: collisions.__setitem__(0, collisions[0] + 1))
+    contacts = []  # (t, true x, y, bearing in base_link, obstacle) of every /collision message
+
+    def on_collision(m):
+        collisions[0] += 1
+        if path:
+            contacts.append((m.header.stamp.to_sec(), path[-1][1], path[-1][2], m.bearing, m.obstacle))
+        rospy.logwarn("explore_bench: collision with %s at bearing %.2f rad", m.obstacle, m.bearing)
+
+    rospy.Subscriber("/collision", Collision, on_collision)
     client = actionlib.SimpleActionClient("/nav/explore", ExploreAction)
     client.wait_for_server(rospy.Duration(60))
     rospy.wait_for_message("/map", OccupancyGrid, timeout=60)
@@ -90,7 +99,8 @@ def worker(world_name, rate, budget, out_path):
     data = np.asarray(grid.data, dtype=np.int8).reshape(grid.info.height, grid.info.width)
     np.savez(out_path, samples=np.asarray(samples), path=np.asarray(path), map=data,
              resolution=grid.info.resolution, origin=(grid.info.origin.position.x, grid.info.origin.position.y),
-             collisions=collisions[0], outcome=result.outcome if result else -1,
+             collisions=collisions[0], contacts=np.asarray([c[:4] for c in contacts], dtype=float).reshape(-1, 4),
+             contact_obstacles=np.asarray([c[4] for c in contacts]), outcome=result.outcome if result else -1,
              reason=result.reason if result else "no result")
 
 
@@ -125,10 +135,17 @@ def figures_of(world_name, run, reachable):
         "coverage_fraction": float(min(1.0, coverage[-1])),
         "time_to_95_s": float(samples[reached[0], 0]) if len(reached) else -1.0,
         "path_length_m": float(np.hypot(steps[:, 0], steps[:, 1]).sum()),
-        "collisions": int(run["collisions"]),
+        # Contact events: /collision messages closer than 1 s in time are one event.
+        "collisions": contact_events(run["contacts"]),
+        "collision_messages": int(run["collisions"]),
         "explored_m2": float(samples[-1, 1]) if len(samples) else 0.0,
         "reachable_m2": reachable,
     }
+
+
+def contact_events(contacts):
+    times = np.sort(np.asarray(contacts, dtype=float).reshape(-1, 4)[:, 0])
+    return int(len(times) and 1 + np.count_nonzero(np.diff(times) > 1.0))
 
 
 def plot(world_name, run, reachable, path_png):
@@ -154,6 +171,11 @@ def plot(world_name, run, reachable, path_png):
     if len(path):
         # Ground truth is in the world frame; the map frame is the start pose (yaw 0 in the shipped worlds).
         right.plot(path[:, 1] - path[0, 1], path[:, 2] - path[0, 2], color="tab:red", linewidth=1)
+        contacts = run["contacts"]
+        if len(contacts):
+            right.plot(contacts[:, 1] - path[0, 1], contacts[:, 2] - path[0, 2], "x", color="magenta", markersize=9,
+                       label="collisions")
+            right.legend(loc="lower right")
     right.set_title("final SLAM map and driven path")
     fig.tight_layout()
     fig.savefig(path_png, dpi=90)

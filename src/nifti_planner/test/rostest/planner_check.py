@@ -23,7 +23,8 @@ MIN_CAPACITY = 0.9  # m, the RSN's ~min_capacity default
 class PlannerCheck(unittest.TestCase):
     def setUp(self):
         self.plans, self.snapshot, self.commands, self.speeds = {}, None, [], []
-        rospy.Subscriber("/planner/plan", Plan, lambda m: self.plans.__setitem__(m.plan_id, m))
+        self.first_plans = {}
+        rospy.Subscriber("/planner/plan", Plan, self.on_plan)
         rospy.Subscriber("/planner/knowledge", KnowledgeSnapshot, lambda m: setattr(self, "snapshot", m))
         rospy.Subscriber("/cmd_vel", Twist, lambda m: self.commands.append((rospy.Time.now(), m)))
         rospy.Subscriber("/odom", Odometry, lambda m: self.speeds.append(
@@ -31,6 +32,10 @@ class PlannerCheck(unittest.TestCase):
         rospy.wait_for_service("/planner/post_task", 60)
         self.post = rospy.ServiceProxy("/planner/post_task", PostTask)
         self.interrupt = rospy.ServiceProxy("/planner/interrupt", InterruptTask)
+
+    def on_plan(self, msg):
+        self.plans[msg.plan_id] = msg
+        self.first_plans.setdefault(msg.plan_id, msg)
 
     def wait_plan(self, plan_id, timeout):
         deadline = rospy.Time.now() + rospy.Duration(timeout)
@@ -50,6 +55,34 @@ class PlannerCheck(unittest.TestCase):
                 return s
             rospy.sleep(0.5)
         self.fail("no graph of %d regions with the robot in one within %.0f s" % (count, timeout))
+
+    def visit_a_region(self):
+        """Posts visit_node to a region (by preference two passages away) of the current graph; returns the plan
+        as first published, as finished, the target and networkx's shortest path to it."""
+        snapshot = self.graph_with_regions(3)
+        rospy.loginfo("planner_check: graph %s; edges %s; robot in %d", [
+            (n.id, round(n.centroid.x, 1), round(n.centroid.y, 1), round(n.area, 1)) for n in snapshot.graph.nodes],
+            [(e.from_id, e.to_id, round(e.distance, 1), round(e.capacity, 2)) for e in snapshot.graph.edges],
+            snapshot.robot_node)
+        # Passages the robot fits through (the planner's min_capacity), regions it fits in.
+        graph = nx.Graph()
+        graph.add_weighted_edges_from((e.from_id, e.to_id, e.distance) for e in snapshot.graph.edges
+                                      if e.capacity >= MIN_CAPACITY)
+        regions = {n.id for n in snapshot.graph.nodes if n.kind == GraphNode.KIND_REGION and n.area >= 4.0}
+        start = snapshot.robot_node
+        self.assertIn(start, graph, "the robot's region has no passage it fits through")
+        lengths = nx.single_source_dijkstra_path_length(graph, start)
+        hops = nx.single_source_shortest_path_length(graph, start)
+        candidates = [n for n in lengths if n != start and n in regions]
+        self.assertTrue(candidates, "no region to visit")
+        target = max(candidates, key=lambda n: (min(hops[n], 2), -lengths[n]))
+        expected = nx.shortest_path(graph, start, target, weight="weight")[1:]
+        reply = self.post(TaskRequest(task="visit_node", arguments=[str(target), "distance"]))
+        self.assertTrue(reply.accepted, reply.reason)
+        plan = self.wait_plan(reply.plan_id, 240.0)
+        rospy.loginfo("planner_check: visit_node %d from %d: %s (%s)", target, start,
+                      [(s.action, list(s.arguments), s.status) for s in plan.steps], plan.reason)
+        return self.first_plans[reply.plan_id], plan, target, expected
 
     def test_planner_in_the_simulator(self):
         # Unknown node: refused with the planner's reason, nothing runs.
@@ -71,38 +104,27 @@ class PlannerCheck(unittest.TestCase):
         self.assertTrue(after and max(v for v, _ in after) < 0.02 and max(w for _, w in after) < 0.05,
                         "the robot still moves after the interrupt")
 
-        # Visit a region two passages away (regions still change while the map grows: a short plan).
-        snapshot = self.graph_with_regions(3)
-        rospy.loginfo("planner_check: graph %s; edges %s; robot in %d", [
-            (n.id, round(n.centroid.x, 1), round(n.centroid.y, 1), round(n.area, 1)) for n in snapshot.graph.nodes],
-            [(e.from_id, e.to_id, round(e.distance, 1), round(e.capacity, 2)) for e in snapshot.graph.edges],
-            snapshot.robot_node)
-        # Passages the robot fits through (the planner's min_capacity), regions it fits in.
-        graph = nx.Graph()
-        graph.add_weighted_edges_from((e.from_id, e.to_id, e.distance) for e in snapshot.graph.edges
-                                      if e.capacity >= MIN_CAPACITY)
-        centres = {n.id: (n.centroid.x, n.centroid.y) for n in snapshot.graph.nodes}
-        regions = {n.id for n in snapshot.graph.nodes if n.kind == GraphNode.KIND_REGION and n.area >= 4.0}
-        start = snapshot.robot_node
-        self.assertIn(start, graph, "the robot's region has no passage it fits through")
-        lengths = nx.single_source_dijkstra_path_length(graph, start)
-        hops = nx.single_source_shortest_path_length(graph, start)
-        candidates = [n for n in lengths if n != start and n in regions]
-        self.assertTrue(candidates, "no region to visit")
-        target = max(candidates, key=lambda n: (min(hops[n], 2), -lengths[n]))
-        expected = nx.shortest_path(graph, start, target, weight="weight")[1:]
-        reply = self.post(TaskRequest(task="visit_node", arguments=[str(target), "distance"]))
-        self.assertTrue(reply.accepted, reply.reason)
-        plan = self.wait_plan(reply.plan_id, 240.0)
-        rospy.loginfo("planner_check: visit_node %d from %d: %s (%s)", target, start,
-                      [(s.action, list(s.arguments), s.status) for s in plan.steps], plan.reason)
-        self.assertEqual([int(s.arguments[0]) for s in plan.steps if s.action == "goto_node"][:len(expected)],
-                         expected, "not the shortest graph path")
-        self.assertEqual(plan.status, Plan.SUCCEEDED, plan.reason)
-        pose = self.snapshot.robot_pose.position
-        off = math.hypot(pose.x - centres[target][0], pose.y - centres[target][1])
-        self.assertTrue(self.snapshot.robot_node == target or off < 2.0,
-                        "the robot ended in region %d, %.1f m from %d" % (self.snapshot.robot_node, off, target))
+        # Visit a region two passages away. Region ids change while the map grows (live segmentation): a plan
+        # that failed because its nodes left or changed gets one more try, with a fresh target.
+        for attempt in (1, 2):
+            first, plan, target, expected = self.visit_a_region()
+            self.assertEqual([int(s.arguments[0]) for s in first.steps if s.action == "goto_node"], expected,
+                             "the plan is not the shortest graph path")
+            if plan.status == Plan.SUCCEEDED:
+                break
+            self.assertRegex(plan.reason, "unknown_node|not_at_node|no_path", "failed for another reason")
+            self.assertEqual(attempt, 1, "failed twice: %s" % plan.reason)
+        # Where the plan's last drive went (the target, or the region that took over its place), in the graph
+        # as it is now: regions grow while the robot drives.
+        final = int([s for s in plan.steps if s.action == "goto_node"][-1].arguments[0])
+        rospy.sleep(1.0)
+        now = self.snapshot
+        pose = now.robot_pose.position
+        node = next((n for n in now.graph.nodes if n.id == final), None)
+        off = math.hypot(pose.x - node.centroid.x, pose.y - node.centroid.y) if node else math.inf
+        reach = max(2.0, math.sqrt(node.area / math.pi)) if node else 0.0
+        self.assertTrue(now.robot_node == final or off < reach, "the robot ended in region %d, %.1f m from the "
+                        "centroid of %d (%.1f m allowed)" % (now.robot_node, off, final, reach))
 
         # The navigation node dies mid-plan: the plan is aborted with a reason.
         now = self.snapshot
