@@ -10,15 +10,16 @@ Services (namespace planner/):
   status (nifti_msgs/GetPlannerStatus)    current plan with its steps, queued plans, processes per component
   query (nifti_msgs/QueryKnowledge)       a Prolog goal against the knowledge base
 Topics out: planner/plan (nifti_msgs/Plan, on every change), planner/history (nifti_msgs/PlanHistory, latched).
-In: planner/knowledge (nifti_msgs/KnowledgeSnapshot from the RRN); plan actions go to the RRN's action
-planner/execute_action (nifti_msgs/ExecuteAction).
+In: planner/knowledge (nifti_msgs/KnowledgeSnapshot from the RRN), region_labels (nifti_msgs/RegionLabelMap);
+plan actions go to the RRN's action planner/execute_action (nifti_msgs/ExecuteAction).
 
 Parameters (defaults): ~model_dir (the workspace's eclipse/), ~tick_rate 5.0 Hz, ~replan_limit 2,
 ~deadline_slack 30.0 s, ~history_size 50, ~query_timeout 5.0 s (a hung engine is restarted and its
-knowledge rebuilt), ~min_capacity 0.9 m (narrower passages are not planned through: the robot's width plus a margin),
-~nominal_speed 0.3 m/s (expected durations of drives), ~max_offgraph 15.0 m (go_here points this far from
-every region centroid are refused as outside the map; navigation checks the real reachability), ~remap_distance 5.0 m (a task's region that left the graph is followed to the region now
-nearest its place).
+knowledge rebuilt), ~min_capacity 0.9 m (narrower passages are not planned through: the robot's width plus a
+margin), ~nominal_speed 0.3 m/s (expected durations of drives), ~max_offgraph 15.0 m (go_here points this far
+from every region centroid are refused as outside the map; navigation checks the real reachability),
+~remap_distance 5.0 m (a task's region that left the graph is followed to the region whose labels cover its
+old centroid, else to the region now nearest it within this distance).
 """
 import math
 import os
@@ -31,7 +32,7 @@ from actionlib_msgs.msg import GoalStatus
 from diagnostic_msgs.msg import KeyValue
 
 from nifti_msgs.msg import (ExecuteActionAction, ExecuteActionGoal, ExecuteActionResult, KnowledgeSnapshot, Plan,
-                            PlanHistory, PlanStep, TaskRequest)
+                            PlanHistory, PlanStep, RegionLabelMap, TaskRequest)
 from nifti_msgs.srv import (GetPlannerStatus, GetPlannerStatusResponse, InterruptTask, InterruptTaskResponse, PostTask,
                             PostTaskResponse, QueryKnowledge, QueryKnowledgeResponse)
 from nifti_planner.engine import PrologEngine
@@ -115,6 +116,8 @@ class ServiceNode:
         self.plan_pub = rospy.Publisher("planner/plan", Plan, queue_size=10)
         self.history_pub = rospy.Publisher("planner/history", PlanHistory, queue_size=1, latch=True)
         rospy.Subscriber("planner/knowledge", KnowledgeSnapshot, self.on_knowledge, queue_size=1)
+        self.labels = None
+        rospy.Subscriber("region_labels", RegionLabelMap, self.on_labels, queue_size=1)
         rospy.Service("planner/post_task", PostTask, self.post_task)
         rospy.Service("planner/direct", PostTask, self.direct)
         rospy.Service("planner/interrupt", InterruptTask, self.interrupt)
@@ -159,6 +162,10 @@ class ServiceNode:
             rospy.loginfo("rsn: node %d: %s", node, "in the graph" if node in self.regions else "never seen")
             return arguments, ""
         x, y = self.places[node]
+        covering = self.label_at(x, y)
+        if covering in self.regions:
+            return [str(covering)] + list(arguments[1:]), "node %d left the graph (segmentation changed): its " \
+                "place now belongs to node %d" % (node, covering)
         nearest = min(self.regions, key=lambda n: math.hypot(self.regions[n][0] - x, self.regions[n][1] - y))
         off = math.hypot(self.regions[nearest][0] - x, self.regions[nearest][1] - y)
         if off > self.remap_distance:
@@ -167,6 +174,22 @@ class ServiceNode:
             return arguments, ""
         return [str(nearest)] + list(arguments[1:]), "node %d left the graph (segmentation changed): its place is " \
             "now node %d" % (node, nearest)
+
+    def on_labels(self, msg):
+        if len(msg.labels) == msg.info.width * msg.info.height:
+            self.labels = msg
+
+    def label_at(self, x, y):
+        """Region id of the label map at (x, y), 0 when outside or not free."""
+        labels = self.labels
+        if labels is None:
+            return 0
+        info = labels.info
+        col = int(math.floor((x - info.origin.position.x) / info.resolution))
+        row = int(math.floor((y - info.origin.position.y) / info.resolution))
+        if not (0 <= row < info.height and 0 <= col < info.width):
+            return 0
+        return int(labels.labels[row * info.width + col])
 
     # --- services -------------------------------------------------------------------------------------
     def post_task(self, req):
