@@ -373,6 +373,12 @@ void ObjectMap::clear() {
   counters_.clear();
 }
 
+void ObjectMap::setFootprint(const std::string& label, double length, double width, double margin) {
+  if (!(length > 0.0 && width > 0.0 && margin >= 0.0 && std::isfinite(length + width + margin)))
+    throw std::invalid_argument("footprint of '" + label + "' needs a positive length and width");
+  footprints_[label] = {0.5 * length + margin, 0.5 * width + margin, margin};
+}
+
 std::vector<std::string> ObjectMap::update(const std::vector<LocalizedObject>& estimates) {
   for (const auto& e : estimates) {
     if (!finite3(e.position) || !e.covariance.allFinite())
@@ -383,10 +389,18 @@ std::vector<std::string> ObjectMap::update(const std::vector<LocalizedObject>& e
   for (const auto& e : estimates) {
     MapObject* match = nullptr;
     double nearest = association_distance_;
+    const auto footprint = footprints_.find(e.label);
     for (auto& obj : objects_) {
       if (obj.label != e.label) continue;
       const double dist = (obj.position - e.position).norm();
-      if (dist <= nearest) {
+      bool inside = false;
+      if (footprint != footprints_.end() && obj.yaw_known) {
+        const Eigen::Vector3d d = e.position - obj.position;
+        const double along = std::cos(obj.yaw) * d.x() + std::sin(obj.yaw) * d.y();
+        const double across = -std::sin(obj.yaw) * d.x() + std::cos(obj.yaw) * d.y();
+        inside = std::fabs(along) <= footprint->second[0] && std::fabs(across) <= footprint->second[1];
+      }
+      if (dist <= nearest || (inside && match == nullptr)) {
         nearest = dist;
         match = &obj;
       }

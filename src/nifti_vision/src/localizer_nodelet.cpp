@@ -15,7 +15,8 @@
 //   ~min_baseline 1.0             m, camera origins of an object's rays must span this (triangulation)
 //   ~sample_size 400              pre-scoring sample (see bearing_localizer.h)
 //   ~weight_by_range true, ~ground_plane false, ~seed 1
-//   ~association_distance 2.0     m, an estimate this near an object of its label updates it
+//   ~association_distance 2.0     m, an estimate this near an object of its label updates it (so does one
+//                                 inside the footprint, + 0.3 m, of an object of ~box_sizes with a known yaw)
 //   ~buffer_size 5000             detections kept at most
 //   ~rate 1.0                     Hz, localizer runs (when new detections came; <= 0: only ~run_every)
 //   ~run_every 100                run as soon as this many new detections arrived (0: only the timer)
@@ -138,6 +139,7 @@ class LocalizerNodelet : public nodelet::Nodelet {
       map_ = std::make_unique<ObjectMap>(association);
       detector_sides_ = parseDetectorSides(sides_spec);
       box_sizes_ = parseBoxSizes(boxes_spec);
+      for (const auto& size : box_sizes_) map_->setFootprint(size.first, size.second[0], size.second[1]);
     } catch (const std::exception& e) {
       NODELET_FATAL("localizer: invalid parameters: %s", e.what());
       throw;

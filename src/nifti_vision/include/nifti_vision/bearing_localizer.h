@@ -57,7 +57,9 @@
 #include <Eigen/Core>
 
 #include <cstddef>
+#include <array>
 #include <cstdint>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -178,12 +180,16 @@ class ObjectMap {
   std::vector<std::string> update(const std::vector<LocalizedObject>& estimates);
   const std::vector<MapObject>& objects() const { return objects_; }
   double associationDistance() const { return association_distance_; }
+  // Objects of `label` with a known yaw also take estimates whose centre lies in their length x width
+  // footprint grown by `margin` (a depth error along a car is larger than between two parked cars).
+  void setFootprint(const std::string& label, double length, double width, double margin = 0.3);
   void clear();
 
  private:
   double association_distance_;
   std::vector<MapObject> objects_;
   std::vector<std::pair<std::string, int>> counters_;  // label -> last id number
+  std::map<std::string, std::array<double, 3>> footprints_;  // label -> half length, half width (with margin)
 };
 
 }  // namespace nifti_vision

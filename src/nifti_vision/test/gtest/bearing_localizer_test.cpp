@@ -419,6 +419,25 @@ TEST(RefineWithMap, DepthAndFaceDirectionFromTheLaserMap) {
   EXPECT_EQ(refineWithMap(view, dets, MapRefineOptions(), &same), 0);
 }
 
+TEST(ObjectMap, EstimatesInsideAFootprintJoinIt) {
+  ObjectMap map(2.0);
+  map.setFootprint("car", 4.2, 1.8);
+  LocalizedObject car;
+  car.label = "car";
+  car.support = {0, 1, 2};
+  car.yaw_known = true;
+  car.yaw = 0.0;
+  car.position = Eigen::Vector3d(10.0, 5.0, 0.75);
+  EXPECT_EQ(map.update({car}), std::vector<std::string>{"car_1"});
+  LocalizedObject along = car;  // 2.3 m further along the car (a depth error): the same car
+  along.position.x() += 2.3;
+  EXPECT_EQ(map.update({along}), std::vector<std::string>{"car_1"});
+  LocalizedObject beside = car;  // 2.3 m beside it: another car parked next to it
+  beside.position = Eigen::Vector3d(10.0, 7.3, 0.75);
+  EXPECT_EQ(map.update({beside}), std::vector<std::string>{"car_2"});
+  EXPECT_THROW(map.setFootprint("car", 0.0, 1.0), std::invalid_argument);
+}
+
 TEST(ObjectMap, AssociationKeepsIds) {
   const auto truth = fiveObjects();
   const BearingLocalizer loc;
