@@ -18,11 +18,8 @@ outliers over the area, chance consensus sets of up to ~17 rays occur (phantoms 
 Target: C++ under 50 ms. Flat JSON keys: cpp_ms, numpy_ms, objects_true, objects_found, max_error_m.
 """
 import argparse
-import glob
-import importlib.util
 import json
 import math
-import os
 import sys
 import time
 from pathlib import Path
@@ -31,25 +28,16 @@ import numpy as np
 
 ROOT = Path(__file__).resolve().parents[2]
 sys.path.insert(0, str(ROOT / "src" / "nifti_vision" / "src"))
-from nifti_vision.localizer_numpy import LocalizerOptions, localize  # noqa: E402
+from nifti_vision.localizer_numpy import LocalizerOptions, cpp_module, localize  # noqa: E402
 
 HEIGHT = {"car": 0.75, "container": 1.3}
 
 
 def load_cpp():
-    """nifti_vision._localizer from the devel space, also when the source package shadows it."""
-    try:
-        from nifti_vision import _localizer
-        return _localizer
-    except ImportError:
-        pass
-    for entry in sys.path:
-        for path in glob.glob(os.path.join(entry, "nifti_vision", "_localizer*.so")):
-            spec = importlib.util.spec_from_file_location("nifti_vision._localizer", path)
-            module = importlib.util.module_from_spec(spec)
-            spec.loader.exec_module(module)
-            return module
-    sys.exit("nifti_vision._localizer not found: build the workspace and `source devel/setup.bash` first")
+    module = cpp_module()
+    if module is None:
+        sys.exit("nifti_vision._localizer not found: build the workspace and `source devel/setup.bash` first")
+    return module
 
 
 def lawnmower(step=0.2):

@@ -348,3 +348,25 @@ def localize(origins, directions, labels, sides=None, confidences=None, options=
             pool = pool.take(np.flatnonzero(keep))
     result.unused = np.flatnonzero(valid & ~used)
     return result
+
+
+def cpp_module():
+    """The C++ twin, nifti_vision._localizer, from the devel space (also when this source package shadows it
+    on sys.path), or None when it is not built."""
+    import glob
+    import importlib.util
+    import os
+    import sys
+
+    try:
+        from nifti_vision import _localizer
+        return _localizer
+    except ImportError:
+        pass
+    for entry in sys.path:
+        for path in glob.glob(os.path.join(entry, "nifti_vision", "_localizer*.so")):
+            spec = importlib.util.spec_from_file_location("nifti_vision._localizer", path)
+            module = importlib.util.module_from_spec(spec)
+            spec.loader.exec_module(module)
+            return module
+    return None

@@ -1,14 +1,10 @@
 """nifti_vision.localizer_numpy, and its agreement with the C++ core nifti_vision._localizer."""
-import glob
-import importlib.util
 import math
-import os
-import sys
 
 import numpy as np
 import pytest
 
-from nifti_vision.localizer_numpy import LocalizerOptions, _Stream, localize
+from nifti_vision.localizer_numpy import LocalizerOptions, _Stream, cpp_module, localize
 
 DEG = math.pi / 180
 TRUTH = [("car", (5.0, 4.0, 0.75)), ("car", (12.0, 16.0, 0.75)), ("car", (25.0, 5.0, 0.75)),
@@ -16,19 +12,7 @@ TRUTH = [("car", (5.0, 4.0, 0.75)), ("car", (12.0, 16.0, 0.75)), ("car", (25.0, 
 
 
 def load_cpp():
-    """nifti_vision._localizer from the devel space (also when the source package shadows it), or None."""
-    try:
-        from nifti_vision import _localizer
-        return _localizer
-    except ImportError:
-        pass
-    for entry in sys.path:
-        for path in glob.glob(os.path.join(entry, "nifti_vision", "_localizer*.so")):
-            spec = importlib.util.spec_from_file_location("nifti_vision._localizer", path)
-            module = importlib.util.module_from_spec(spec)
-            spec.loader.exec_module(module)
-            return module
-    return None
+    return cpp_module()
 
 
 CPP = load_cpp()
