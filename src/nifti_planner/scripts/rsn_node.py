@@ -3,7 +3,9 @@
 through MQI) and the execution monitor.
 
 Services (namespace planner/):
-  post_task (nifti_msgs/PostTask)         plan a task (TaskRequest) and queue it; refused with a reason
+  post_task (nifti_msgs/PostTask)         plan a task (TaskRequest) and queue it; refused with a reason;
+                                          arguments "constraint:<term>" add temporal constraints, e.g.
+                                          constraint:deadline(60), constraint:before(goto_node(3),goto_node(2))
   interrupt (nifti_msgs/InterruptTask)    stop the running plan (plan_id 0) or drop a queued one
   direct (nifti_msgs/PostTask)            direct control: run one action (goto_node, goto_pose, move, explore)
                                           now, without planning, interrupting the running plan
@@ -40,6 +42,7 @@ from nifti_planner.knowledge import Edge, Node, ObjectInfo
 from nifti_planner.monitor import FAILED, RUNNING, SUCCEEDED, ExecutionMonitor, TaskRefused
 
 DIRECT_ACTIONS = ("goto_node", "goto_pose", "move", "explore")
+CONSTRAINT = "constraint:"
 
 
 class ActionHandle:
@@ -194,9 +197,12 @@ class ServiceNode:
     # --- services -------------------------------------------------------------------------------------
     def post_task(self, req):
         task, args = req.task.task.strip(), [a.strip() for a in req.task.arguments]
+        # Arguments "constraint:<term>" are temporal constraints, e.g. constraint:deadline(120).
+        constraints = [a[len(CONSTRAINT):] for a in args if a.startswith(CONSTRAINT)]
+        args = [a for a in args if not a.startswith(CONSTRAINT)]
         with self.lock:
             try:
-                record = self.monitor.submit(task, args)
+                record = self.monitor.submit(task, args, constraints)
             except TaskRefused as refusal:
                 rospy.loginfo("rsn: task %s%s refused: %s", task, args, refusal)
                 return PostTaskResponse(accepted=False, reason=str(refusal))

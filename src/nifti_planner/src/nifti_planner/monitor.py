@@ -9,7 +9,7 @@ says so in the plan's notes. A node that left the graph (the segmentation change
 the optional `remap(task, args) -> (args, note)` names the node that now covers the old one's place before
 re-planning.
 
-The planner is duck-typed (nifti_planner.engine.PrologEngine): plan(task, args) -> result with ok, steps
+The planner is duck-typed (nifti_planner.engine.PrologEngine): plan(task, args, constraints=...) -> result with ok, steps
 [(action, args, earliest_start, latest_end)], reason; check(action, args) -> (ok, reason); progress(action,
 args, time, phase) with phase "start" or "end"; effects_hold(action, args) -> (ok, reason). The dispatcher
 has dispatch(action, args, timeout) -> handle with poll() -> (state, reason, failure_kind) and cancel().
@@ -52,6 +52,7 @@ class PlanRecord:
     started: float = math.nan     # time the first step could start; steps' bounds are relative to it
     replans: int = 0
     notes: list = field(default_factory=list)
+    constraints: list = field(default_factory=list)  # temporal constraints of the request
 
     @property
     def current_step(self):
@@ -87,19 +88,22 @@ class ExecutionMonitor:
         self._ids = itertools.count(1)
 
     # --- requests -------------------------------------------------------------------------------------
-    def submit(self, task, arguments):
-        """Plans the task now when nothing runs (raises TaskRefused with the planner's reason); while a plan
-        runs, the task is queued unplanned and planned from the state it finds when its turn comes."""
+    def submit(self, task, arguments, constraints=()):
+        """Plans the task now when nothing runs (raises TaskRefused with the planner's reason, e.g. the violated
+        temporal constraint); while a plan runs, the task is queued unplanned and planned from the state it
+        finds when its turn comes. constraints: temporal constraints as the planner takes them."""
         if self.current is not None or self.queue:
-            record = PlanRecord(next(self._ids), task, list(arguments), steps=None)
+            record = PlanRecord(next(self._ids), task, list(arguments), steps=None, constraints=list(constraints))
             record.notes.append("queued: planned when plan %d ends" % (self.queue or [self.current])[-1].plan_id)
             self.queue.append(record)
             self.on_change(record)
             return record
-        result = self.planner.plan(task, list(arguments))
+        result = self.planner.plan(task, list(arguments), constraints=list(constraints))
         if not result.ok:
             raise TaskRefused(result.reason)
-        return self.submit_steps(task, arguments, result.steps)
+        record = self.submit_steps(task, arguments, result.steps)
+        record.constraints = list(constraints)
+        return record
 
     def submit_steps(self, task, arguments, steps, first=False):
         """Queues given steps [(action, args, earliest_start, latest_end)] as a plan (direct control: first)."""
@@ -132,7 +136,7 @@ class ExecutionMonitor:
                 return
             record = self.queue.pop(0)
             if record.steps is None:  # queued while another plan ran: planned now
-                result = self.planner.plan(record.task, record.arguments)
+                result = self.planner.plan(record.task, record.arguments, constraints=record.constraints)
                 if not result.ok:
                     record.steps = []
                     record.status, record.reason = FAILED, "refused when its turn came: %s" % result.reason
@@ -200,7 +204,7 @@ class ExecutionMonitor:
                 if note:
                     record.arguments = list(arguments)
                     record.notes.append(note)
-            result = self.planner.plan(record.task, record.arguments)
+            result = self.planner.plan(record.task, record.arguments, constraints=record.constraints)
             if result.ok:
                 done = [s for s in record.steps if s.status != PENDING]
                 record.steps = done + _steps(result.steps, first_index=len(done))

@@ -1,8 +1,9 @@
 #!/usr/bin/env python3
 """rostest (evaluation node) for the planner in the simulator (sim + SLAM + toposeg + nav + RRN + RSN,
-tunnel_accident): a task for an unknown node is refused with a clear reason; an explore task interrupted after
-a minute stops the robot; "visit node N" drives the robot to N along the shortest path of the graph it knew;
-killing the navigation node mid-plan aborts the plan with a reason."""
+tunnel_accident): a task for an unknown node, or with temporal constraints that cannot hold, is refused with a
+clear reason; an explore task interrupted after a minute stops the robot; "visit node N" drives the robot to N
+along the shortest path of the graph it knew; killing the navigation node mid-plan aborts the plan with a
+reason."""
 import math
 import unittest
 
@@ -89,6 +90,10 @@ class PlannerCheck(unittest.TestCase):
         reply = self.post(TaskRequest(task="visit_node", arguments=["987654", "distance"]))
         self.assertFalse(reply.accepted)
         self.assertIn("unknown_node(987654)", reply.reason)
+        # Temporal constraints that cannot hold: refused, naming the constraint.
+        reply = self.post(TaskRequest(task="move", arguments=["forward", "1.0", "constraint:deadline(0.5)"]))
+        self.assertFalse(reply.accepted)
+        self.assertIn("inconsistent(deadline(0.5))", reply.reason)
 
         # Explore through the planner for a while, then interrupt: the robot stops.
         rospy.wait_for_message("/planner/knowledge", KnowledgeSnapshot, timeout=60)

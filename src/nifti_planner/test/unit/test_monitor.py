@@ -243,3 +243,15 @@ def test_a_node_that_left_the_graph_is_followed_to_its_place(world):
     assert record.status == SUCCEEDED, record.reason
     assert record.arguments == ["33", "distance"] and "now 33" in record.notes[0]
     assert robot.dispatched == [("goto_node", ("2",)), ("goto_node", ("33",))]
+
+
+def test_inconsistent_temporal_constraints_are_refused_by_name(world):
+    monitor, robot, clock, _ = world
+    with pytest.raises(TaskRefused, match=r"inconsistent\(deadline\(1\)\)"):
+        monitor.submit("visit_node", ["3", "distance"], constraints=["deadline(1)"])
+    with pytest.raises(TaskRefused, match=r"inconsistent\(before\(goto_node\(3\),goto_node\(2\)\)\)"):
+        monitor.submit("visit_node", ["3", "distance"], constraints=["before(goto_node(3),goto_node(2))"])
+    record = monitor.submit("visit_node", ["3", "distance"], constraints=["deadline(300)"])
+    assert record.constraints == ["deadline(300)"]
+    run(monitor, clock)
+    assert record.status == SUCCEEDED and robot.dispatched == [("goto_node", ("2",)), ("goto_node", ("3",))]
