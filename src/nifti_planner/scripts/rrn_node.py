@@ -328,9 +328,10 @@ class RobotNode:
 
     def finish(self, name, client, result):
         nav_result = client.get_result()
-        if nav_result is None:
-            result.outcome, result.failure = ExecuteActionResult.FAILED, "failed"
-            result.reason = "%s ended in state %s without a result" % (name, GoalStatus.to_string(client.get_state()))
+        if nav_result is None:  # a navigation node shutting down aborts its goals without a result
+            result.outcome, result.failure = ExecuteActionResult.FAILED, "component_down"
+            result.reason = "%s ended in state %s without a result: the navigation node stopped" % (
+                name, GoalStatus.to_string(client.get_state()))
             self.server.set_aborted(result, result.reason)
             return
         failures = {"move": MOVE_FAILURES, "explore": EXPLORE_FAILURES}.get(name, GOTO_FAILURES)

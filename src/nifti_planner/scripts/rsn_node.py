@@ -51,6 +51,7 @@ class ActionHandle:
     def __init__(self, client, action, arguments, timeout):
         self.client = client
         self.sent = False
+        self.ended_without_result = None
         if not client.wait_for_server(rospy.Duration(0.5)):
             self.error = "the robot node (planner/execute_action) is not available"
             return
@@ -65,10 +66,15 @@ class ActionHandle:
         if state in (GoalStatus.PENDING, GoalStatus.ACTIVE, GoalStatus.PREEMPTING, GoalStatus.RECALLING):
             return RUNNING, "", ""
         result = self.client.get_result()
-        if state == GoalStatus.SUCCEEDED and result is not None and result.outcome == ExecuteActionResult.SUCCEEDED:
-            return SUCCEEDED, result.reason, ""
         if result is None:
+            # The status topic may show the end before the result topic delivers the result: wait a moment.
+            if self.ended_without_result is None:
+                self.ended_without_result = rospy.get_time()
+            if rospy.get_time() - self.ended_without_result < 2.0:
+                return RUNNING, "", ""
             return FAILED, "the robot node ended the action in state %s" % GoalStatus.to_string(state), "failed"
+        if state == GoalStatus.SUCCEEDED and result.outcome == ExecuteActionResult.SUCCEEDED:
+            return SUCCEEDED, result.reason, ""
         return FAILED, result.reason, result.failure or "failed"
 
     def cancel(self):

@@ -109,15 +109,18 @@ class PlannerCheck(unittest.TestCase):
         self.assertTrue(after and max(v for v, _ in after) < 0.02 and max(w for _, w in after) < 0.05,
                         "the robot still moves after the interrupt")
 
-        # Visit a region two passages away. Region ids change while the map grows (live segmentation): a plan
-        # that failed because its nodes left or changed gets one more try, with a fresh target.
+        # Visit a region two passages away. Region ids change while the map grows (live segmentation), and
+        # navigation may stay blocked: a plan that failed for either reason gets one more try, fresh target.
         for attempt in (1, 2):
             first, plan, target, expected = self.visit_a_region()
             self.assertEqual([int(s.arguments[0]) for s in first.steps if s.action == "goto_node"], expected,
                              "the plan is not the shortest graph path")
             if plan.status == Plan.SUCCEEDED:
                 break
-            self.assertRegex(plan.reason, "unknown_node|not_at_node|no_path", "failed for another reason")
+            # The planner did its part when the graph changed under the plan or navigation stayed blocked
+            # after the re-plans: it aborted with that reason. Anything else is a failure of the planner.
+            self.assertRegex(plan.reason, "unknown_node|not_at_node|no_path|obstacle on the way|path lost",
+                             "failed for another reason")
             self.assertEqual(attempt, 1, "failed twice: %s" % plan.reason)
         # Where the plan's last drive went (the target, or the region that took over its place), in the graph
         # as it is now: regions grow while the robot drives.
