@@ -35,6 +35,7 @@ from nifti_msgs.msg import (BearingDetectionArray, ExecuteActionAction, ExecuteA
                             ExploreGoal, ExploreResult, GotoNodeAction, GotoNodeGoal, GotoNodeResult, GotoPoseAction,
                             GotoPoseGoal, GotoPoseResult, KnowledgeSnapshot, LocalizedObjectArray, MoveAction,
                             MoveGoal, MoveResult, RegionLabelMap, TopologicalGraph)
+from nifti_planner.knowledge import region_at
 
 GOTO_FAILURES = {GotoPoseResult.UNREACHABLE: "unreachable", GotoPoseResult.BLOCKED: "blocked",
                  GotoPoseResult.TIMEOUT: "timeout", GotoPoseResult.PREEMPTED: "preempted",
@@ -147,17 +148,10 @@ class RobotNode:
         if labels is None or pose is None:
             return -1
         info = labels.info
-        col = int(math.floor((pose.position.x - info.origin.position.x) / info.resolution))
-        row = int(math.floor((pose.position.y - info.origin.position.y) / info.resolution))
-        if not (0 <= row < info.height and 0 <= col < info.width):
-            return -1
-        grid = np.asarray(labels.labels).reshape(info.height, info.width)
-        window = grid[max(0, row - 10):row + 11, max(0, col - 10):col + 11]
-        if grid[row, col] > 0:
-            return int(grid[row, col])
-        # Just off the free cells (on a label boundary): the most common region within 10 cells.
-        values, counts = np.unique(window[window > 0], return_counts=True)
-        return int(values[np.argmax(counts)]) if len(values) else -1
+        region = region_at(labels.labels, info.width, info.height, info.resolution,
+                           (info.origin.position.x, info.origin.position.y), pose.position.x, pose.position.y,
+                           search_cells=10)
+        return region if region > 0 else -1
 
     def publish_snapshot(self, force=False):
         with self.lock:

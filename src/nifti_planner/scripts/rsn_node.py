@@ -38,7 +38,7 @@ from nifti_msgs.msg import (ExecuteActionAction, ExecuteActionGoal, ExecuteActio
 from nifti_msgs.srv import (GetPlannerStatus, GetPlannerStatusResponse, InterruptTask, InterruptTaskResponse, PostTask,
                             PostTaskResponse, QueryKnowledge, QueryKnowledgeResponse)
 from nifti_planner.engine import PrologEngine
-from nifti_planner.knowledge import Edge, Node, ObjectInfo
+from nifti_planner.knowledge import Edge, Node, ObjectInfo, region_at
 from nifti_planner.monitor import FAILED, RUNNING, SUCCEEDED, ExecutionMonitor, TaskRefused
 
 DIRECT_ACTIONS = ("goto_node", "goto_pose", "move", "explore")
@@ -194,11 +194,8 @@ class ServiceNode:
         if labels is None:
             return 0
         info = labels.info
-        col = int(math.floor((x - info.origin.position.x) / info.resolution))
-        row = int(math.floor((y - info.origin.position.y) / info.resolution))
-        if not (0 <= row < info.height and 0 <= col < info.width):
-            return 0
-        return int(labels.labels[row * info.width + col])
+        return region_at(labels.labels, info.width, info.height, info.resolution,
+                         (info.origin.position.x, info.origin.position.y), x, y)
 
     # --- services -------------------------------------------------------------------------------------
     def post_task(self, req):

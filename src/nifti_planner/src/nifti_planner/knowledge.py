@@ -172,3 +172,23 @@ class RobotState:
         else:
             pose = f"{num(self.x)},{num(self.y)},{num(self.yaw)}"
         return pose + "," + ("none" if self.node is None else str(self.node))
+
+
+def region_at(labels, width, height, resolution, origin, x, y, search_cells=0):
+    """Region id of a row-major label map (nifti_msgs/RegionLabelMap fields; 0 = not free) at the map point
+    (x, y); 0 when off the map or not free. With search_cells > 0, a point just off the free cells (on a
+    region boundary, or in a wall's thickness) takes the most common region within that many cells."""
+    col = int(math.floor((x - origin[0]) / resolution))
+    row = int(math.floor((y - origin[1]) / resolution))
+    if not (0 <= row < height and 0 <= col < width):
+        return 0
+    value = int(labels[row * width + col])
+    if value > 0 or search_cells <= 0:
+        return max(value, 0)
+    counts = {}
+    for r in range(max(0, row - search_cells), min(height, row + search_cells + 1)):
+        for label in labels[r * width + max(0, col - search_cells):r * width + min(width, col + search_cells + 1)]:
+            if label > 0:
+                counts[int(label)] = counts.get(int(label), 0) + 1
+    # Most common; ties to the smallest id, as numpy.unique + argmax gave.
+    return min(counts, key=lambda label: (-counts[label], label)) if counts else 0
