@@ -17,9 +17,14 @@ path length left), ~max_recoveries 2, ~frontier_min_size 5 cells, ~frontier_time
 2.0 m (GotoNode drives to the free point nearest the node's centroid within this),
 ~footprint_clearing_radius (robot_radius + 0.15 m: unknown cells this close to the robot count as free),
 ~scan_memory 3.0 s (laser points kept in the odom frame for the arc check: the sides the laser does not see),
+~obstacle_memory 15 s (laser points near the robot where the way was blocked are marked in the costmap this long),
+~frontier_seen_fraction 0.25 (explore: the drive to a frontier ends once less of it than this is still open),
+~frontier_time_per_m 2.0 s (explore: a frontier's timeout is frontier_timeout plus this per metre of path over
+max_linear), ~unreachable_retry 120 s (explore: a frontier without a path may be tried again after this),
 ~map_frame map, ~odom_frame odom, ~base_frame base_link.
 """
 import collections
+import concurrent.futures
 import math
 import threading
 
@@ -38,8 +43,8 @@ from nifti_msgs.msg import (Collision, ExploreAction, ExploreFeedback, ExploreRe
                             GotoPoseResult, MoveAction,
                             MoveFeedback, MoveGoal, MoveResult, TopologicalGraph)
 from nifti_nav.costmap import CostmapParams, build_costmap
-from nifti_nav.follower import PurePursuit, points_blocked, scan_points
-from nifti_nav.frontiers import choose_frontier, find_frontiers
+from nifti_nav.follower import PurePursuit, clear_alternative, points_blocked, scan_points
+from nifti_nav.frontiers import choose_frontier, find_frontiers, frontier_open_fraction, frontier_points
 from nifti_nav.planner import nearest_free_point, plan
 from nifti_nav.primitives import motion_is_free, plan_motion
 
@@ -79,12 +84,19 @@ class NavNode:
         self.max_recoveries = int(p("max_recoveries", 2))
         self.frontier_min_size = int(p("frontier_min_size", 5))
         self.frontier_timeout = float(p("frontier_timeout", 90.0))
+        self.frontier_seen_fraction = float(p("frontier_seen_fraction", 0.25))
+        self.frontier_time_per_m = float(p("frontier_time_per_m", 2.0))
+        self.unreachable_retry = float(p("unreachable_retry", 120.0))
+        self.obstacle_memory = float(p("obstacle_memory", 15.0))
         self.node_goal_radius = float(p("node_goal_radius", 2.0))
         self.map_frame = p("map_frame", "map")
         self.base_frame = p("base_frame", "base_link")
         self.odom_frame = p("odom_frame", "odom")
         self.scan_memory = float(p("scan_memory", 3.0))
         self.memory = collections.deque()
+        self.obstacles = collections.deque()  # (expiry, (N, 2) map points) where the way was blocked
+        # Replanning runs beside the control loop, which keeps following the old path meanwhile.
+        self.planner_pool = concurrent.futures.ThreadPoolExecutor(max_workers=1)
 
         self.lock = threading.Lock()
         self.motion_lock = threading.Lock()
@@ -178,17 +190,27 @@ class NavNode:
         pose = pose if pose is not None else self.costmap_pose
         moved = pose is not None and (self.costmap_pose is None or
                                       math.hypot(pose[0] - self.costmap_pose[0], pose[1] - self.costmap_pose[1]) > 0.25)
-        if self.costmap is None or self.costmap_map is not msg or moved:
+        now = rospy.Time.now().to_sec()
+        expired = bool(self.obstacles) and self.obstacles[0][0] < now
+        while self.obstacles and self.obstacles[0][0] < now:
+            self.obstacles.popleft()
+        if self.costmap is None or self.costmap_map is not msg or moved or expired:
             info = msg.info
             grid = np.asarray(msg.data, dtype=np.int8).reshape(info.height, info.width)
             origin = (info.origin.position.x, info.origin.position.y)
-            if pose is not None:
+            if pose is not None or self.obstacles:
                 grid = grid.copy()
+            if pose is not None:
                 rows, cols = np.ogrid[0:info.height, 0:info.width]
                 cx = origin[0] + (cols + 0.5) * info.resolution - pose[0]
                 cy = origin[1] + (rows + 0.5) * info.resolution - pose[1]
                 footprint = (cx * cx + cy * cy <= self.footprint_clearing ** 2) & (grid < 0)
                 grid[footprint] = 0
+            for _, points in self.obstacles:
+                cols = np.floor((points[:, 0] - origin[0]) / info.resolution).astype(int)
+                rows = np.floor((points[:, 1] - origin[1]) / info.resolution).astype(int)
+                inside = (rows >= 0) & (rows < info.height) & (cols >= 0) & (cols < info.width)
+                grid[rows[inside], cols[inside]] = 100
             try:
                 self.costmap = build_costmap(grid, info.resolution, origin, self.costmap_params)
                 self.costmap_map, self.costmap_pose = msg, pose
@@ -229,11 +251,38 @@ class NavNode:
             return True
         if scan is None or (v == 0.0 and w == 0.0):
             return False
-        horizon = min(self.blocked_horizon, (remaining + 0.1) / max(abs(v), 1e-3))
         points = self.remembered_points(scan)
         if points is None:
             return True  # cannot place the scan: do not drive blind
-        return points_blocked(points, v, w, self.footprint_radius, horizon)
+        return points_blocked(points, v, w, self.footprint_radius, self.horizon(v, remaining))
+
+    def horizon(self, v, remaining):
+        return min(self.blocked_horizon, (remaining + 0.1) / max(abs(v), 1e-3))
+
+    def alternative(self, v, w, remaining):
+        """A clear command near the blocked (v, w), or None (see clear_alternative)."""
+        with self.lock:
+            scan = self.scan
+        points = self.remembered_points(scan) if scan is not None else None
+        if points is None:
+            return None
+        return clear_alternative(points, v, w, self.footprint_radius, self.horizon(v, remaining),
+                                 self.follower.max_angular)
+
+    def remember_obstacles(self, pose):
+        """Marks the laser points within 2 m of the robot in the costmap for obstacle_memory seconds, so that
+        the next plan goes round what blocked the way even where the map shows it free."""
+        with self.lock:
+            scan = self.scan
+        points = self.remembered_points(scan) if scan is not None else None
+        if points is None or self.obstacle_memory <= 0:
+            return
+        points = points[np.hypot(points[:, 0], points[:, 1]) <= 2.0]
+        c, s = math.cos(pose[2]), math.sin(pose[2])
+        world = np.stack([pose[0] + c * points[:, 0] - s * points[:, 1],
+                          pose[1] + s * points[:, 0] + c * points[:, 1]], axis=1)
+        self.obstacles.append((rospy.Time.now().to_sec() + self.obstacle_memory, world))
+        self.costmap = None
 
     def remembered_points(self, scan):
         """Laser points of the last ~scan_memory seconds in the current base_link frame (points that left the
@@ -273,17 +322,28 @@ class NavNode:
         self.path_pub.publish(msg)
 
     # --- driving --------------------------------------------------------------------------------------------
-    def drive_to(self, goal_xy, timeout, preempted, feedback=None):
-        """Plan and follow a path to goal_xy. Returns (outcome, reason); the robot is stopped at the end."""
+    def drive_to(self, goal_xy, timeout, preempted, feedback=None, done_early=None, goal_slack=0.0,
+                 initial_path=None):
+        """Plan and follow a path to goal_xy. Returns (outcome, reason); the robot is stopped at the end.
+        done_early(pose, costmap), checked about once a second, may end the drive as reached by returning a
+        reason (exploration: the frontier got seen on the way). goal_slack: when the map update puts the goal
+        into the inflated zone, drive to the nearest free point within this distance of it instead.
+        initial_path: a path to goal_xy just planned from the robot's pose, followed until the first replan."""
+        wanted, shifts = tuple(goal_xy), 0
         rate = rospy.Rate(self.rate_hz)
         dt = 1.0 / self.rate_hz
         deadline = rospy.Time.now() + rospy.Duration(timeout if timeout > 0 else self.default_timeout)
         path, planned_at, recoveries, command = None, None, 0, (0.0, 0.0)
+        replanning, checked_at = None, rospy.Time.now()
+        if initial_path:
+            path, planned_at = list(initial_path), rospy.Time.now()
+            self.publish_path(path)
         try:
             while not rospy.is_shutdown():
                 if preempted():
                     return PREEMPTED, "preempted"
-                if rospy.Time.now() > deadline:
+                now = rospy.Time.now()
+                if now > deadline:
                     return TIMEOUT, "not reached in %.0f s" % (timeout if timeout > 0 else self.default_timeout)
                 pose = self.robot_pose()
                 costmap = self.current_costmap(pose) if pose is not None else None
@@ -291,17 +351,35 @@ class NavNode:
                     self.stop()
                     rate.sleep()
                     continue
-                if path is None or (rospy.Time.now() - planned_at).to_sec() >= self.replan_period:
-                    result = plan(costmap, pose[:2], goal_xy, smooth=True)
-                    planned_at = rospy.Time.now()
+                if done_early is not None and (now - checked_at).to_sec() >= 1.0:
+                    checked_at = now
+                    reason = done_early(pose, costmap)
+                    if reason:
+                        return REACHED, reason
+                result = None
+                if path is None:
+                    result = plan(costmap, pose[:2], goal_xy, smooth=True)  # standing still: plan here
+                    planned_at = now
+                elif replanning is None and (now - planned_at).to_sec() >= self.replan_period:
+                    replanning = self.planner_pool.submit(plan, costmap, pose[:2], goal_xy, True)
+                    planned_at = now
+                elif replanning is not None and replanning.done():
+                    result, replanning = replanning.result(), None
+                if result is not None:
+                    if result.status == "goal_blocked" and goal_slack > 0 and shifts < 3:
+                        shifted = nearest_free_point(costmap, wanted, goal_slack)
+                        if shifted is not None and shifted != tuple(goal_xy):
+                            goal_xy, shifts = shifted, shifts + 1
+                            planned_at = now - rospy.Duration(self.replan_period)  # plan again at once
+                            continue
                     if not result.ok:
-                        if path is None:
+                        if path is None and recoveries == 0:
                             return UNREACHABLE, "no path (%s)" % result.status
                         recoveries += 1
                         if recoveries > self.max_recoveries:
                             return BLOCKED, "path lost (%s) after %d recoveries" % (result.status, recoveries - 1)
                         self.recover(preempted)
-                        path = None
+                        path, command = None, (0.0, 0.0)
                         continue
                     path = result.path
                     self.publish_path(path)
@@ -311,13 +389,17 @@ class NavNode:
                 if done and abs(command[0]) < 1e-3:
                     return REACHED, "reached within %.2f m" % self.follower.goal_tolerance
                 if self.blocked(v, w, remaining):
-                    recoveries += 1
-                    if recoveries > self.max_recoveries:
-                        return BLOCKED, "obstacle on the way after %d recoveries" % (recoveries - 1)
-                    rospy.loginfo("nav: obstacle ahead, recovery %d", recoveries)
-                    self.recover(preempted)
-                    path, command = None, (0.0, 0.0)
-                    continue
+                    alternative = self.alternative(v, w, remaining)
+                    if alternative is None:
+                        recoveries += 1
+                        if recoveries > self.max_recoveries:
+                            return BLOCKED, "obstacle on the way after %d recoveries" % (recoveries - 1)
+                        rospy.loginfo("nav: obstacle ahead, recovery %d", recoveries)
+                        self.remember_obstacles(pose)
+                        self.recover(preempted)
+                        path, command, replanning = None, (0.0, 0.0), None
+                        continue
+                    v, w = alternative
                 command = (v, w)
                 self.send(v, w)
                 rate.sleep()
@@ -485,7 +567,8 @@ class NavNode:
 
     def explore(self, goal, server, result):
         started = rospy.Time.now()
-        blacklist, path_length, last = [], [0.0], [self.robot_pose()]
+        # blacklist: (x, y, radius, until); unreachable: no-path failures per metre cell (the first is retried)
+        blacklist, unreachable, path_length, last = [], {}, [0.0], [self.robot_pose()]
 
         def explored_area(costmap):
             return float(np.count_nonzero(costmap.free)) * costmap.resolution ** 2
@@ -522,19 +605,37 @@ class NavNode:
                 return finish(ExploreResult.BUDGET_REACHED, "%.0f m^2 explored" % explored_area(costmap))
             frontiers = find_frontiers(costmap, self.frontier_min_size)
             self.publish_frontiers(frontiers)
-            choice = choose_frontier(frontiers, pose[:2], costmap, blacklist)
+            now = rospy.Time.now().to_sec()
+            blacklist = [entry for entry in blacklist if entry[3] > now]
+            choice = choose_frontier(frontiers, pose[:2], costmap, [entry[:3] for entry in blacklist])
+            if choice is None and any(math.isfinite(entry[3]) for entry in blacklist):
+                blacklist = [entry for entry in blacklist if not math.isfinite(entry[3])]  # retry them now
+                continue
             if choice is None:
                 return finish(ExploreResult.COMPLETE, "no reachable frontier left (%d blacklisted)" % len(blacklist))
             area_before = explored_area(costmap)
-            outcome, reason = self.drive_to(choice.target_xy, self.frontier_timeout, server.is_preempt_requested,
-                                            track)
+            seen = frontier_points(choice.frontier, costmap)
+
+            def frontier_seen(pose, costmap):
+                if frontier_open_fraction(seen, costmap) < self.frontier_seen_fraction:
+                    return "frontier seen on the way"
+                return None
+
+            timeout = self.frontier_timeout + self.frontier_time_per_m * choice.plan.length_m / self.follower.max_linear
+            outcome, reason = self.drive_to(choice.target_xy, timeout, server.is_preempt_requested, track,
+                                            done_early=frontier_seen, goal_slack=1.0,
+                                            initial_path=choice.plan.path)
             if outcome == PREEMPTED:
                 return finish(ExploreResult.PREEMPTED, "preempted")
             costmap = self.current_costmap()
             if outcome != REACHED or explored_area(costmap) <= area_before:
-                rospy.loginfo("nav: explore: frontier at (%.1f, %.1f) blacklisted: %s", *choice.target_xy,
+                place = (round(choice.frontier.centroid[0]), round(choice.frontier.centroid[1]))
+                unreachable[place] = unreachable.get(place, 0) + (outcome == UNREACHABLE)
+                retry = now + self.unreachable_retry if outcome == UNREACHABLE and unreachable[place] == 1 else math.inf
+                rospy.loginfo("nav: explore: frontier at (%.1f, %.1f) blacklisted%s: %s", *choice.target_xy,
+                              " for %.0f s" % self.unreachable_retry if math.isfinite(retry) else "",
                               reason if outcome != REACHED else "no new area")
-                blacklist.append((choice.frontier.centroid[0], choice.frontier.centroid[1], 1.0))
+                blacklist.append((choice.frontier.centroid[0], choice.frontier.centroid[1], 1.0, retry))
         finish(ExploreResult.PREEMPTED, "shutting down")
 
     def publish_frontiers(self, frontiers):

@@ -198,3 +198,30 @@ def points_blocked(points, v, w, robot_radius, horizon_s):
                          points[None, :, 1] - centres[:, None, 1])
     hits = (distances < robot_radius) & (distances < current_distance[None, :] - 1e-9)
     return bool(hits.any())
+
+
+def clear_alternative(points, v, w, robot_radius, horizon_s, max_angular, speed_scales=(1.0, 0.6),
+                      turn_steps=(0.15, 0.3, 0.45, 0.6, 0.8)):
+    """The command nearest (v, w) whose arc is clear of `points` ((N, 2), base_link), or None.
+
+    Tried in order of deviation: the same speed with gentler or sharper turns, then slower speeds, each over the
+    distance the blocked command would have covered (a slower command is not cleared merely by looking less
+    far). Used when pure pursuit cuts a corner the laser sees closer than the map does.
+    """
+    points = np.asarray(points, dtype=float).reshape(-1, 2)
+    travel = abs(v) * horizon_s
+    if travel == 0.0:
+        return None
+    near = points[np.hypot(points[:, 0], points[:, 1]) <= travel + robot_radius + 0.1]
+    candidates = []
+    for scale in speed_scales:
+        for dw in (0.0,) + tuple(s for t in turn_steps for s in (t, -t)):
+            if scale == 1.0 and dw == 0.0:
+                continue  # the blocked command itself
+            cw = _limit(w + dw, -max_angular, max_angular)
+            candidates.append((abs(dw) + 2.0 * (1.0 - scale), v * scale, cw))
+    candidates.sort(key=lambda c: c[0])
+    for _, cv, cw in candidates:
+        if not points_blocked(near, cv, cw, robot_radius, travel / abs(cv)):
+            return cv, cw
+    return None

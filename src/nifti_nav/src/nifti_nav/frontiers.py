@@ -10,7 +10,7 @@ from dataclasses import dataclass
 from typing import Optional
 
 import numpy as np
-from scipy.ndimage import distance_transform_edt, label
+from scipy.ndimage import binary_dilation, distance_transform_edt, label
 
 from nifti_nav.planner import PlanResult, plan
 
@@ -67,9 +67,13 @@ def find_frontiers(costmap, min_size=5):
     if min_size < 1:
         raise ValueError(f"min_size must be >= 1, got {min_size}")
     labels, count = label(frontier_mask(costmap), structure=_EIGHT_CONNECTED)
+    every = np.argwhere(labels > 0)  # one pass over the grid, then grouped by label
+    order = np.argsort(labels[every[:, 0], every[:, 1]], kind="stable")
+    every = every[order]
+    bounds = np.searchsorted(labels[every[:, 0], every[:, 1]], np.arange(1, count + 2))
     frontiers = []
-    for index in range(1, count + 1):
-        cells = np.argwhere(labels == index)
+    for index in range(count):
+        cells = every[bounds[index]:bounds[index + 1]]
         if len(cells) < min_size:
             continue
         mean_row, mean_col = cells.mean(axis=0)
@@ -160,3 +164,23 @@ def _reachable_cells(costmap, robot_xy):
         window = labels[max(0, row - reach):row + reach + 1, max(0, col - reach):col + reach + 1]
         return np.isin(labels, np.unique(window[window > 0]))
     return labels == labels[row, col]
+
+
+def frontier_points(frontier, costmap):
+    """World (x, y) centres of a frontier's cells, (N, 2): they outlive the costmap they came from."""
+    cells = np.array(frontier.cells, dtype=float).reshape(-1, 2)
+    return np.stack([costmap.origin[0] + (cells[:, 1] + 0.5) * costmap.resolution,
+                     costmap.origin[1] + (cells[:, 0] + 0.5) * costmap.resolution], axis=1)
+
+
+def frontier_open_fraction(points, costmap):
+    """Fraction of the world points (a frontier's cells, see frontier_points) that are still frontier cells of
+    costmap, or next to one (the map may shift by a cell). Points off the map count as closed."""
+    points = np.asarray(points, dtype=float).reshape(-1, 2)
+    if len(points) == 0:
+        return 0.0
+    grown = binary_dilation(frontier_mask(costmap), structure=_EIGHT_CONNECTED)
+    cols = np.floor((points[:, 0] - costmap.origin[0]) / costmap.resolution).astype(int)
+    rows = np.floor((points[:, 1] - costmap.origin[1]) / costmap.resolution).astype(int)
+    inside = (rows >= 0) & (rows < grown.shape[0]) & (cols >= 0) & (cols < grown.shape[1])
+    return float(np.count_nonzero(grown[rows[inside], cols[inside]])) / len(points)

@@ -84,7 +84,10 @@ def _octile_heuristic(shape, goal_row, goal_col):
 
 def _astar(costmap, start_cell, goal_cell):
     """List of (row, col) cells from start to goal, or None when unreachable."""
-    width, tables = _step_cost_tables(costmap)
+    # The tables depend on the costmap only: kept on it for the next search (frontier choice plans many times).
+    if getattr(costmap, "_step_tables", None) is None:
+        costmap._step_tables = _step_cost_tables(costmap)
+    width, tables = costmap._step_tables
     heuristic = _octile_heuristic(costmap.shape, *goal_cell)
     start = (start_cell[0] + 1) * width + start_cell[1] + 1
     goal = (goal_cell[0] + 1) * width + goal_cell[1] + 1

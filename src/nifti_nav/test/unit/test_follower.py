@@ -3,7 +3,7 @@ import math
 import numpy as np
 import pytest
 
-from nifti_nav.follower import PurePursuit, scan_blocked
+from nifti_nav.follower import PurePursuit, clear_alternative, points_blocked, scan_blocked
 
 EPS = 1e-9
 
@@ -137,3 +137,25 @@ def test_scan_blocked_takes_the_sensor_mount_into_account():
     assert scan_blocked(ranges, *args, sensor_pose=(-0.2, 0.0, 0.0))
     # A mount turned by 90 degrees puts the point to the left, off the straight path.
     assert not scan_blocked(ranges, *args, sensor_pose=(0.0, 0.0, math.pi / 2))
+
+
+def test_clear_alternative_steers_round_a_corner_the_arc_would_clip():
+    # A post 0.55 m ahead and 0.25 m to the left: driving straight clips it, turning right clears it.
+    points = np.array([[0.55, 0.25]])
+    assert points_blocked(points, 0.4, 0.0, 0.4, 1.0)
+    alternative = clear_alternative(points, 0.4, 0.0, 0.4, 1.0, max_angular=1.0)
+    assert alternative is not None
+    v, w = alternative
+    assert w < 0.0 and v > 0.0
+    assert not points_blocked(points, v, w, 0.4, 0.4 / v)
+
+
+def test_clear_alternative_none_when_a_wall_blocks_every_arc():
+    wall = np.array([[0.5, y] for y in np.linspace(-2.0, 2.0, 81)])
+    assert clear_alternative(wall, 0.4, 0.0, 0.4, 1.0, max_angular=1.0) is None
+
+
+def test_clear_alternative_keeps_the_look_ahead_distance_at_lower_speed():
+    # Slower commands are checked over the same distance: an obstacle dead ahead stays blocking.
+    points = np.array([[0.7, 0.0], [0.7, 0.3], [0.7, -0.3], [0.5, 0.5], [0.5, -0.5]])
+    assert clear_alternative(points, 0.5, 0.0, 0.4, 1.0, max_angular=1.0, turn_steps=()) is None

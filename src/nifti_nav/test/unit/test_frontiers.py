@@ -2,7 +2,8 @@ import numpy as np
 import pytest
 
 from nifti_nav.costmap import build_costmap
-from nifti_nav.frontiers import choose_frontier, find_frontiers, frontier_mask
+from nifti_nav.frontiers import (choose_frontier, find_frontiers, frontier_mask, frontier_open_fraction,
+                                 frontier_points)
 
 RESOLUTION = 0.1
 
@@ -111,3 +112,25 @@ def test_bad_min_size_raises():
     costmap = build_costmap(half_known_room(), RESOLUTION, (0.0, 0.0))
     with pytest.raises(ValueError, match="min_size"):
         find_frontiers(costmap, min_size=0)
+
+
+def test_frontier_open_fraction_follows_the_frontier_across_map_growth():
+    costmap = build_costmap(half_known_room(), RESOLUTION, (0.0, 0.0))
+    lower = find_frontiers(costmap, min_size=5)[0]
+    points = frontier_points(lower, costmap)
+    assert frontier_open_fraction(points, costmap) == 1.0
+    # The map grows by 10 columns on the left (origin moves) and a walled bay behind the lower frontier gets
+    # seen (its own far end, 2 m away, is a new frontier).
+    grown = np.full((40, 70), -1, dtype=np.int8)
+    grown[:, 10:] = half_known_room()
+    grown[0:16, 39:50] = 100
+    grown[1:15, 39:50] = 0
+    grown_map = build_costmap(grown, RESOLUTION, (-1.0, 0.0))
+    assert frontier_open_fraction(points, grown_map) == 0.0
+    assert frontier_open_fraction(frontier_points(find_frontiers(costmap, 5)[1], costmap), grown_map) == 1.0
+
+
+def test_frontier_open_fraction_of_nothing_or_off_the_map_is_zero():
+    costmap = build_costmap(half_known_room(), RESOLUTION, (0.0, 0.0))
+    assert frontier_open_fraction(np.zeros((0, 2)), costmap) == 0.0
+    assert frontier_open_fraction([[100.0, 100.0]], costmap) == 0.0
