@@ -2,7 +2,7 @@
 """Frontier exploration of the simulated worlds with the whole stack (simulator, SLAM, toposeg, nav).
 
     source devel/setup.bash && .venv/bin/python tests/bench/explore_bench.py [--worlds tunnel_accident,office_rescue]
-        [--rate 3] [--budget 900] [--json PATH] [--plots DIR]
+        [--rate 3] [--budget 1500] [--json PATH] [--plots DIR]
 
 Per world, launch/sim_nav.launch runs on its own ROS master (simulated time, --rate x real time); an
 Explore goal with a --budget s time budget is sent to /nav/explore. Recorded in simulated time: known free
@@ -186,7 +186,7 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--worlds", default="tunnel_accident,office_rescue")
     ap.add_argument("--rate", type=float, default=3.0, help="simulated time per wall second")
-    ap.add_argument("--budget", type=float, default=900.0, help="s of simulated time per world")
+    ap.add_argument("--budget", type=float, default=1500.0, help="s of simulated time per world")
     ap.add_argument("--json")
     ap.add_argument("--plots", help="folder for one PNG per world")
     ap.add_argument("--workdir", default="/tmp/explore_bench")

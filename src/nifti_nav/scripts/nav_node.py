@@ -19,6 +19,8 @@ path length left), ~max_recoveries 2, ~frontier_min_size 5 cells, ~frontier_time
 ~scan_memory 3.0 s (laser points kept in the odom frame for the arc check: the sides the laser does not see),
 ~obstacle_memory 15 s (laser points near the robot where the way was blocked are marked in the costmap this long),
 ~frontier_seen_fraction 0.25 (explore: the drive to a frontier ends once less of it than this is still open),
+~frontier_max_pocket_area 16 m^2 (explore: enclosed unknown pockets this small, inside objects or in their
+shadow, are no frontiers),
 ~frontier_time_per_m 2.0 s (explore: a frontier's timeout is frontier_timeout plus this per metre of path over
 max_linear), ~unreachable_retry 120 s (explore: a frontier without a path may be tried again after this),
 ~map_frame map, ~odom_frame odom, ~base_frame base_link.
@@ -85,6 +87,7 @@ class NavNode:
         self.frontier_min_size = int(p("frontier_min_size", 5))
         self.frontier_timeout = float(p("frontier_timeout", 90.0))
         self.frontier_seen_fraction = float(p("frontier_seen_fraction", 0.25))
+        self.frontier_max_pocket = float(p("frontier_max_pocket_area", 16.0))
         self.frontier_time_per_m = float(p("frontier_time_per_m", 2.0))
         self.unreachable_retry = float(p("unreachable_retry", 120.0))
         self.obstacle_memory = float(p("obstacle_memory", 15.0))
@@ -269,9 +272,11 @@ class NavNode:
         return clear_alternative(points, v, w, self.footprint_radius, self.horizon(v, remaining),
                                  self.follower.max_angular)
 
-    def remember_obstacles(self, pose):
-        """Marks the laser points within 2 m of the robot in the costmap for obstacle_memory seconds, so that
-        the next plan goes round what blocked the way even where the map shows it free."""
+    def remember_obstacles(self, pose, costmap):
+        """Marks the laser points within 2 m of the robot that the map does not show (farther than 0.15 m from
+        any mapped obstacle) in the costmap for obstacle_memory seconds, so that the next plan goes round what
+        blocked the way. Points on mapped walls are left out: a few centimetres of SLAM offset would narrow
+        every passage."""
         with self.lock:
             scan = self.scan
         points = self.remembered_points(scan) if scan is not None else None
@@ -281,8 +286,21 @@ class NavNode:
         c, s = math.cos(pose[2]), math.sin(pose[2])
         world = np.stack([pose[0] + c * points[:, 0] - s * points[:, 1],
                           pose[1] + s * points[:, 0] + c * points[:, 1]], axis=1)
-        self.obstacles.append((rospy.Time.now().to_sec() + self.obstacle_memory, world))
-        self.costmap = None
+        cells = [costmap.world_to_cell(x, y) for x, y in world]
+        unmapped = [not costmap.contains_cell(r, c) or costmap.clearance[r, c] > 0.15 for r, c in cells]
+        world = world[np.asarray(unmapped, dtype=bool)]
+        if len(world):
+            rospy.loginfo("nav: %d laser points off the map's obstacles kept for %.0f s", len(world),
+                          self.obstacle_memory)
+            self.obstacles.append((rospy.Time.now().to_sec() + self.obstacle_memory, world))
+            self.costmap = None
+
+    def forget_obstacles(self):
+        if self.obstacles:
+            self.obstacles.clear()
+            self.costmap = None
+            return True
+        return False
 
     def remembered_points(self, scan):
         """Laser points of the last ~scan_memory seconds in the current base_link frame (points that left the
@@ -395,7 +413,7 @@ class NavNode:
                         if recoveries > self.max_recoveries:
                             return BLOCKED, "obstacle on the way after %d recoveries" % (recoveries - 1)
                         rospy.loginfo("nav: obstacle ahead, recovery %d", recoveries)
-                        self.remember_obstacles(pose)
+                        self.remember_obstacles(pose, costmap)
                         self.recover(preempted)
                         path, command, replanning = None, (0.0, 0.0), None
                         continue
@@ -603,11 +621,13 @@ class NavNode:
                 return finish(ExploreResult.BUDGET_REACHED, "time budget of %.0f s spent" % goal.time_budget)
             if goal.area_budget > 0 and explored_area(costmap) >= goal.area_budget:
                 return finish(ExploreResult.BUDGET_REACHED, "%.0f m^2 explored" % explored_area(costmap))
-            frontiers = find_frontiers(costmap, self.frontier_min_size)
+            frontiers = find_frontiers(costmap, self.frontier_min_size, self.frontier_max_pocket)
             self.publish_frontiers(frontiers)
             now = rospy.Time.now().to_sec()
             blacklist = [entry for entry in blacklist if entry[3] > now]
             choice = choose_frontier(frontiers, pose[:2], costmap, [entry[:3] for entry in blacklist])
+            if choice is None and self.forget_obstacles():
+                continue  # what the laser marked may have closed the way: look again on the map alone
             if choice is None and any(math.isfinite(entry[3]) for entry in blacklist):
                 blacklist = [entry for entry in blacklist if not math.isfinite(entry[3])]  # retry them now
                 continue
@@ -617,7 +637,7 @@ class NavNode:
             seen = frontier_points(choice.frontier, costmap)
 
             def frontier_seen(pose, costmap):
-                if frontier_open_fraction(seen, costmap) < self.frontier_seen_fraction:
+                if frontier_open_fraction(seen, costmap, self.frontier_max_pocket) < self.frontier_seen_fraction:
                     return "frontier seen on the way"
                 return None
 

@@ -51,9 +51,13 @@ class FrontierChoice:
     score: float
 
 
-def frontier_mask(costmap):
-    """Boolean [row, col] mask of known free cells with an unknown 4-neighbour."""
+def frontier_mask(costmap, max_pocket_area=0.0):
+    """Boolean [row, col] mask of known free cells with an unknown 4-neighbour. Unknown pockets enclosed by
+    known cells (not touching the grid's edge) of at most max_pocket_area m^2 do not count: the inside of an
+    object, or a shadow behind it, that no viewpoint reveals."""
     unknown = costmap.unknown
+    if max_pocket_area > 0:
+        unknown = unknown & ~_small_pockets(unknown, max_pocket_area / costmap.resolution ** 2)
     near_unknown = np.zeros_like(unknown)
     near_unknown[1:, :] |= unknown[:-1, :]
     near_unknown[:-1, :] |= unknown[1:, :]
@@ -62,11 +66,24 @@ def frontier_mask(costmap):
     return costmap.free & near_unknown
 
 
-def find_frontiers(costmap, min_size=5):
-    """Frontier clusters of at least min_size cells, largest first."""
+def _small_pockets(unknown, max_cells):
+    """Mask of the 4-connected unknown components of at most max_cells cells that do not touch the edge."""
+    labels, count = label(unknown)
+    if count == 0:
+        return np.zeros_like(unknown)
+    sizes = np.bincount(labels.ravel(), minlength=count + 1)
+    small = sizes <= max_cells
+    edge = np.unique(np.concatenate([labels[0], labels[-1], labels[:, 0], labels[:, -1]]))
+    small[edge] = False
+    small[0] = False
+    return small[labels]
+
+
+def find_frontiers(costmap, min_size=5, max_pocket_area=0.0):
+    """Frontier clusters of at least min_size cells, largest first (max_pocket_area: see frontier_mask)."""
     if min_size < 1:
         raise ValueError(f"min_size must be >= 1, got {min_size}")
-    labels, count = label(frontier_mask(costmap), structure=_EIGHT_CONNECTED)
+    labels, count = label(frontier_mask(costmap, max_pocket_area), structure=_EIGHT_CONNECTED)
     every = np.argwhere(labels > 0)  # one pass over the grid, then grouped by label
     order = np.argsort(labels[every[:, 0], every[:, 1]], kind="stable")
     every = every[order]
@@ -173,13 +190,13 @@ def frontier_points(frontier, costmap):
                      costmap.origin[1] + (cells[:, 0] + 0.5) * costmap.resolution], axis=1)
 
 
-def frontier_open_fraction(points, costmap):
+def frontier_open_fraction(points, costmap, max_pocket_area=0.0):
     """Fraction of the world points (a frontier's cells, see frontier_points) that are still frontier cells of
     costmap, or next to one (the map may shift by a cell). Points off the map count as closed."""
     points = np.asarray(points, dtype=float).reshape(-1, 2)
     if len(points) == 0:
         return 0.0
-    grown = binary_dilation(frontier_mask(costmap), structure=_EIGHT_CONNECTED)
+    grown = binary_dilation(frontier_mask(costmap, max_pocket_area), structure=_EIGHT_CONNECTED)
     cols = np.floor((points[:, 0] - costmap.origin[0]) / costmap.resolution).astype(int)
     rows = np.floor((points[:, 1] - costmap.origin[1]) / costmap.resolution).astype(int)
     inside = (rows >= 0) & (rows < grown.shape[0]) & (cols >= 0) & (cols < grown.shape[1])

@@ -134,3 +134,18 @@ def test_frontier_open_fraction_of_nothing_or_off_the_map_is_zero():
     costmap = build_costmap(half_known_room(), RESOLUTION, (0.0, 0.0))
     assert frontier_open_fraction(np.zeros((0, 2)), costmap) == 0.0
     assert frontier_open_fraction([[100.0, 100.0]], costmap) == 0.0
+
+
+def test_small_enclosed_unknown_pocket_is_no_frontier():
+    # A known room with a 5 x 5 cell unknown pocket (0.25 m^2) inside a box, and the unknown outside.
+    grid = half_known_room()
+    grid[10, 10] = 0
+    grid[19:26, 9:16] = 100  # the box
+    grid[20:25, 10:15] = -1  # its unknown inside
+    grid[22, 9] = 0  # a gap in its wall: the pocket borders free space
+    costmap = build_costmap(grid, RESOLUTION, (0.0, 0.0))
+    assert frontier_mask(costmap)[22, 9]
+    assert not frontier_mask(costmap, max_pocket_area=0.3)[22, 9]
+    assert frontier_mask(costmap, max_pocket_area=0.2)[22, 9]  # larger than that: still a frontier
+    # The open side towards the unknown part of the grid touches the edge: never a pocket.
+    assert [f.size for f in find_frontiers(costmap, 5, max_pocket_area=100.0)] == [14, 13]
