@@ -13,7 +13,8 @@ laser check of the arc ahead: the simulated robot's 0.35 m plus 5 cm for its uns
 ~inflation_radius 1.0 m, ~unknown_traversable false, ~control_rate 10 Hz, ~max_linear 0.5 m/s,
 ~max_angular 1.0 rad/s, ~max_linear_accel 0.5 m/s^2, ~max_angular_accel 1.5 rad/s^2, ~lookahead 0.6 m,
 ~goal_tolerance 0.25 m, ~default_timeout 120 s, ~replan_period 2.0 s, ~blocked_horizon 1.0 s (capped at the
-path length left), ~max_recoveries 2, ~frontier_min_size 5 cells, ~frontier_timeout 90 s, ~node_goal_radius
+path length left, but never shorter than the stopping distance plus ~control_latency 0.3 s of travel; a block
+within twice the goal tolerance of the goal ends the drive there), ~max_recoveries 2, ~frontier_min_size 5 cells, ~frontier_timeout 90 s, ~node_goal_radius
 2.0 m (GotoNode drives to the free point nearest the node's centroid within this),
 ~footprint_clearing_radius (robot_radius + 0.15 m: unknown cells this close to the robot count as free),
 ~scan_memory 3.0 s (laser points kept in the odom frame for the arc check: the sides the laser does not see),
@@ -83,6 +84,7 @@ class NavNode:
         self.default_timeout = float(p("default_timeout", 120.0))
         self.replan_period = float(p("replan_period", 2.0))
         self.blocked_horizon = float(p("blocked_horizon", 1.0))
+        self.latency = float(p("control_latency", 0.3))
         self.max_recoveries = int(p("max_recoveries", 2))
         self.frontier_min_size = int(p("frontier_min_size", 5))
         self.frontier_timeout = float(p("frontier_timeout", 90.0))
@@ -260,7 +262,11 @@ class NavNode:
         return points_blocked(points, v, w, self.footprint_radius, self.horizon(v, remaining))
 
     def horizon(self, v, remaining):
-        return min(self.blocked_horizon, (remaining + 0.1) / max(abs(v), 1e-3))
+        """Seconds of the arc to check: blocked_horizon, but not beyond the path left (a goal near a wall is
+        not blocked by it), and never less than the distance to stop in (braking plus a control latency)."""
+        speed = max(abs(v), 1e-3)
+        stopping = speed * speed / (2.0 * self.follower.max_linear_accel) + speed * self.latency
+        return min(self.blocked_horizon, max(remaining + 0.1, stopping) / speed)
 
     def alternative(self, v, w, remaining):
         """A clear command near the blocked (v, w), or None (see clear_alternative)."""
@@ -407,6 +413,8 @@ class NavNode:
                 if done and abs(command[0]) < 1e-3:
                     return REACHED, "reached within %.2f m" % self.follower.goal_tolerance
                 if self.blocked(v, w, remaining):
+                    if remaining <= 2.0 * self.follower.goal_tolerance:
+                        return REACHED, "stopped %.2f m before the goal: obstacle ahead" % remaining
                     alternative = self.alternative(v, w, remaining)
                     if alternative is None:
                         recoveries += 1
