@@ -6,5 +6,5 @@ occupied_threshold: 65
 min_free_fraction: 0.5
 obs_threshold: 4.0       # m^2 of changed free nodes before re-segmenting (Liu et al.'s Obs_t)
 k_mode: hierarchical     # fixed | eigengap | hierarchical
-recluster: all           # re-cluster the whole map, match ids by overlap (see the README)
+recluster: window        # re-cluster the changed part (window_radius), keep moved borders (stick_share); see the README
 sticky_ids: false

@@ -42,26 +42,47 @@ class SegmentationParams:
     """Hierarchical mode: most clusters made in one spectral step."""
     refine_boundaries: bool = True
     """Move region borders to the narrowest passage (watershed of node clearance from region cores)."""
-    merge_ratio: float = 0.65
+    merge_ratio: float = 0.7
     """Merge two touching regions when passage width >= merge_ratio * min(width of the two regions);
     passage = 2 * the largest clearance bottleneck of a graph edge across their border, width = minor-axis extent
     of the region's nodes. 0 disables merging. Not applied in k_mode 'fixed'."""
+    local_merge_ratio: float = 0.75
+    """Also merge two touching regions when passage width >= local_merge_ratio * the widest free space
+    (2 * clearance) within local_merge_radius of their border: the border does not sit at a narrowing,
+    as when a corridor of any shape is cut into pieces. 0 disables. Not applied in k_mode 'fixed'."""
+    local_merge_radius: float = 1.0
+    """m, how far from the border local_merge_ratio looks for wider space (in graph edges of up to
+    edge_radius: ceil(local_merge_radius / edge_radius) hops)."""
     min_region_area: float = 2.0
     """Regions (and stray fragments of a region) smaller than this go to the neighbour they share the
     longest border with."""
     obs_threshold: float = 4.0
     """IncrementalSegmenter: re-segment only when the nodes updated since the last output that are
     free now or were free then cover at least this area (Liu et al.'s Obs_t)."""
-    recluster: str = "all"
-    """IncrementalSegmenter: 'all' re-clusters the whole map at every update and registers the new regions
-    against the old ones by maximum overlap (Liu et al.); 'affected' re-clusters only the regions that hold
-    or border changed nodes (faster on large maps). On a recorded SLAM run 'affected' with sticky_ids left
+    recluster: str = "window"
+    """IncrementalSegmenter: 'window' re-clusters the regions that hold or border changed nodes, but only
+    their nodes within window_radius of the change (the rest keeps its ids; an incremental update of a
+    10,000 node map costs about a fifth of a full one); 'affected' re-clusters those regions whole; 'all'
+    re-clusters the whole map at every update (Liu et al.). In every mode new regions are registered
+    against the old ones by maximum overlap. On a recorded SLAM run 'affected' with sticky_ids left
     laser-wedge fragments that never merged (21 regions where a one-off segmentation finds 6)."""
+    window_radius: float = 8.0
+    """IncrementalSegmenter with recluster 'window': m (along the node graph) around the changed nodes
+    within which the affected regions are re-clustered; their parts farther away keep their ids and
+    the re-clustered pieces rejoin them across wide passages (merge_ratio, local_merge_ratio)."""
     sticky_ids: bool = False
     """IncrementalSegmenter: nodes that had a region id keep it when their regions are re-clustered;
     only new nodes follow the new clusters (see switch_share): ids change far less (1.6% of nodes per
     update instead of 13% on a growing disc) but early, badly placed borders stay. False: every
     re-clustered node takes the id of its new cluster (ids matched by maximum overlap)."""
+    stick_share: float = 1.0
+    """IncrementalSegmenter: after re-clustering, a group of nodes of an old region that landed in
+    another cluster returns to its old region when it touches it and is at most this share of its
+    new cluster (a border that moved a little stays where it was; larger changes follow the new
+    clustering, and fragments left behind join a neighbour). 0 disables."""
+    stick_tolerance: float = 0.1
+    """IncrementalSegmenter: with stick_share, a moved border goes back to where it was only when the
+    passage there is at most (1 + stick_tolerance) times the passage at the new border."""
     switch_share: float = 0.6
     """IncrementalSegmenter with sticky_ids: already labelled nodes that the re-clustering puts into a
     new region made mostly of new nodes move to it when they are less than this share of their old
@@ -89,9 +110,14 @@ class SegmentationParams:
             (self.leaf_area > 0, "leaf_area must be > 0"),
             (self.branching >= 2, "branching must be >= 2"),
             (self.merge_ratio >= 0, "merge_ratio must be >= 0"),
+            (0 <= self.local_merge_ratio <= 1, "local_merge_ratio must be in [0, 1]"),
+            (self.local_merge_radius >= 0, "local_merge_radius must be >= 0"),
             (self.min_region_area >= 0, "min_region_area must be >= 0"),
             (self.obs_threshold >= 0, "obs_threshold must be >= 0"),
-            (self.recluster in ("affected", "all"), "recluster must be 'affected' or 'all'"),
+            (self.recluster in ("affected", "all", "window"), "recluster must be 'window', 'affected' or 'all'"),
+            (self.window_radius > 0, "window_radius must be > 0"),
+            (0 <= self.stick_share <= 1, "stick_share must be in [0, 1]"),
+            (self.stick_tolerance >= 0, "stick_tolerance must be >= 0"),
             (0 <= self.switch_share <= 1, "switch_share must be in [0, 1]"),
             (0 <= self.switch_budget <= 1, "switch_budget must be in [0, 1]"),
         ]

@@ -38,7 +38,8 @@ def label_fragments(labels, W):
 
 def absorb_small(labels, W, node_area, min_area, frozen=None):
     """Pieces that are not the largest piece of their label, or smaller than min_area, join the
-    neighbouring piece they share the most graph edges with (smallest first). frozen: bool per label,
+    neighbouring piece they share the most graph edges with (smallest first). node_area: m^2 of a
+    node, or an array of the free area of each node. frozen: bool per label,
     labels whose pieces are never moved. Returns compact labels."""
     labels = compact(labels)
     n = len(labels)
@@ -54,7 +55,11 @@ def absorb_small(labels, W, node_area, min_area, frozen=None):
     first_of_label = np.ones(len(order), dtype=bool)
     first_of_label[1:] = piece_label[order][1:] != piece_label[order][:-1]
     main[order[first_of_label]] = True
-    loose = (~main) | (size * node_area < min_area)
+    if np.ndim(node_area):
+        piece_area = np.bincount(piece, weights=np.asarray(node_area, dtype=np.float64), minlength=count)
+    else:
+        piece_area = size * node_area
+    loose = (~main) | (piece_area < min_area)
     if frozen is not None:
         loose &= ~frozen[piece_label]
     if not loose.any():
@@ -115,36 +120,65 @@ def refine_borders(labels, W, clearance, mutable):
         members = np.nonzero(labels == lab)[0]
         border[members[np.argmax(clearance[members])]] = False
     out[border] = -1
-    indptr, indices = W.indptr, W.indices
-    heap = []
-    counter = 0
-    c = clearance.tolist()
-    for u in np.nonzero(~border)[0].tolist():
-        for v in indices[indptr[u]:indptr[u + 1]].tolist():
-            if out[v] < 0:
-                counter += 1
-                heap.append((-min(c[v], c[u]), counter, v, out[u]))
+    # Seeds: labelled nodes next to an unlabelled one, pushed in node order (ties in push order).
+    cand = np.unique(W[np.nonzero(border)[0]].indices)
+    seeds = cand[out[cand] >= 0]
+    rows = W[seeds].tocoo()
+    u, v = seeds[rows.row], rows.col
+    open_ = out[v] < 0
+    u, v = u[open_], v[open_]
+    prio = -np.minimum(clearance[v], clearance[u])
+    heap = list(zip(prio.tolist(), range(1, len(v) + 1), v.tolist(), out[u].tolist()))
+    counter = len(v)
     heapq.heapify(heap)
+    # Only border nodes are flooded: their neighbour lists, and the flood on Python lists.
+    flooded = np.nonzero(border)[0]
+    sub = W[flooded]
+    neigh = dict(zip(flooded.tolist(), np.split(sub.indices, sub.indptr[1:-1])))
+    c = clearance.tolist()
+    lab_of = out.tolist()
     while heap:
-        prio, _, v, lab = heapq.heappop(heap)
-        if out[v] >= 0:
+        prio_, _, node, lab = heapq.heappop(heap)
+        if lab_of[node] >= 0:
             continue
-        out[v] = lab
-        level = -prio
-        for w in indices[indptr[v]:indptr[v + 1]].tolist():
-            if out[w] < 0:
+        lab_of[node] = lab
+        level = -prio_
+        for w in neigh[node].tolist():
+            if lab_of[w] < 0:
                 counter += 1
-                heapq.heappush(heap, (-min(c[w], level), counter, w, lab))
+                cw = c[w]
+                heapq.heappush(heap, (-(cw if cw < level else level), counter, w, lab))
+    out = np.asarray(lab_of, dtype=labels.dtype)
     out[out < 0] = labels[out < 0]
     return out
 
 
-def merge_wide_passages(labels, graph, ratio, mutable_label, fixed_label=None):
-    """Greedily merge touching regions whose passage (2 * the largest bottleneck clearance of a graph
-    edge across the border, m) is
-    at least ratio * the smaller minor-axis width of the two. Only pairs with a mutable label merge, and never two fixed labels.
+def local_width(graph, hops):
+    """Per node: the largest free-space diameter (2 * anchor clearance, m) among the nodes at most
+    hops graph edges away: how wide the space around a node is."""
+    lw = 2.0 * np.asarray(graph.clearance, dtype=np.float64)
+    W = graph.weights
+    if len(lw) == 0 or W.nnz == 0:
+        return lw
+    indptr, indices = W.indptr, W.indices
+    rows = np.nonzero(np.diff(indptr) > 0)[0]
+    for _ in range(int(hops)):
+        best = np.maximum.reduceat(lw[indices], indptr[rows])
+        lw = lw.copy()
+        lw[rows] = np.maximum(lw[rows], best)
+    return lw
+
+
+def merge_wide_passages(labels, graph, ratio, mutable_label, fixed_label=None, local_ratio=0.0, local_hops=1,
+                        fixed_merge=False):
+    """Greedily merge touching regions across passages that do not separate them. passage = 2 * the
+    largest bottleneck clearance of a graph edge across the border (m). Two criteria, either merges:
+    global, passage >= ratio * the smaller minor-axis width of the two regions (a room cut in two);
+    local, passage >= local_ratio * the widest free-space diameter found within local_hops edges of
+    the border (no narrowing at the border: a corridor or a hall cut in pieces, whatever its shape).
+    Pairs need a mutable label; two fixed labels merge only when fixed_merge. Best-scoring pair first.
     Returns compact labels."""
-    if ratio <= 0 or len(labels) == 0:
+    if (ratio <= 0 and local_ratio <= 0) or len(labels) == 0:
         return labels
     m = labels.max() + 1
     xy = graph.xy
@@ -159,20 +193,26 @@ def merge_wide_passages(labels, graph, ratio, mutable_label, fixed_label=None):
     d = la != lb
     lo, hi = np.minimum(la[d], lb[d]), np.maximum(la[d], lb[d])
     value = 2.0 * coo.data[d]
-    border = {}
+    border, around = {}, {}
     if len(lo):
         key = lo * m + hi
         order = np.lexsort((value, key))
-        key, value = key[order], value[order]
-        last = np.r_[np.nonzero(np.diff(key))[0], len(key) - 1]
-        border = dict(zip(key[last].tolist(), value[last].tolist()))
+        key_s, value_s = key[order], value[order]
+        last = np.r_[np.nonzero(np.diff(key_s))[0], len(key_s) - 1]
+        border = dict(zip(key_s[last].tolist(), value_s[last].tolist()))
+        if local_ratio > 0:
+            lw = local_width(graph, local_hops)
+            near = np.maximum(lw[i[d]], lw[j[d]])
+            order = np.lexsort((near, key))
+            key_s, near_s = key[order], near[order]
+            around = dict(zip(key_s[last].tolist(), near_s[last].tolist()))
     mutable = np.asarray(mutable_label, dtype=bool).copy()
     fixed = np.zeros(m, dtype=bool) if fixed_label is None else np.asarray(fixed_label, dtype=bool).copy()
-    neighbours = [dict() for _ in range(m)]
+    neighbours = [dict() for _ in range(m)]  # b -> [passage, widest space near the border]
     for key, v in border.items():
         a, b = divmod(key, m)
-        neighbours[a][b] = v
-        neighbours[b][a] = v
+        neighbours[a][b] = [v, around.get(key, np.inf)]
+        neighbours[b][a] = neighbours[a][b]
 
     def width(mo):
         n = mo[0]
@@ -185,24 +225,32 @@ def merge_wide_passages(labels, graph, ratio, mutable_label, fixed_label=None):
 
     widths = [width(mom[a]) for a in range(m)]
     owner = np.arange(m)
-    while True:
-        best, pair = ratio, None
-        for a in range(m):
-            if owner[a] != a:
-                continue
-            for b, length in neighbours[a].items():
-                if b <= a or not (mutable[a] or mutable[b]) or (fixed[a] and fixed[b]):
-                    continue
-                r = length / min(widths[a], widths[b])
-                if r >= best:
-                    best, pair = r, (a, b)
-        if pair is None:
-            break
-        a, b = pair
+    version = np.zeros(m, dtype=np.int64)
+    def score(a, b):
+        if not (mutable[a] or mutable[b] or fixed_merge) or (fixed[a] and fixed[b] and not fixed_merge):
+            return 0.0
+        length, space = neighbours[a][b]
+        value = length / min(widths[a], widths[b]) / ratio if ratio > 0 else 0.0
+        if local_ratio > 0 and space > 0:
+            value = max(value, length / space / local_ratio)
+        return value
+
+    # Best pair first from a heap; entries of regions changed since they were pushed are stale.
+    heap = []
+    for a in range(m):
+        for b in neighbours[a]:
+            if b > a:
+                v = score(a, b)
+                if v >= 1.0:
+                    heap.append((-round(v, 9), mom[a][0] + mom[b][0], a, b, 0, 0))
+    heapq.heapify(heap)
+    while heap:
+        _, _, a, b, va, vb = heapq.heappop(heap)
+        if owner[a] != a or owner[b] != b or version[a] != va or version[b] != vb:
+            continue
         if fixed[b] and not fixed[a]:
             a, b = b, a
         owner[b] = a
-        owner[owner == b] = a
         mom[a] += mom[b]
         widths[a] = width(mom[a])
         mutable[a] = mutable[a] or mutable[b]
@@ -210,37 +258,55 @@ def merge_wide_passages(labels, graph, ratio, mutable_label, fixed_label=None):
         for q, v in neighbours[b].items():
             if q == a:
                 continue
-            neighbours[a][q] = max(neighbours[a].get(q, 0.0), v)
-            neighbours[q][a] = neighbours[a][q]
+            mine = neighbours[a].get(q)
+            merged = [max(mine[0], v[0]), max(mine[1], v[1])] if mine else list(v)
+            neighbours[a][q] = merged
+            neighbours[q][a] = merged
             neighbours[q].pop(b, None)
         neighbours[a].pop(b, None)
         neighbours[b] = {}
+        version[a] += 1
+        version[b] += 1
+        for q in neighbours[a]:
+            v = score(a, q)
+            if v >= 1.0:
+                lo_, hi_ = (a, q) if a < q else (q, a)
+                heapq.heappush(heap, (-round(v, 9), mom[lo_][0] + mom[hi_][0], lo_, hi_, version[lo_], version[hi_]))
+    # Resolve chains of absorbed regions.
+    for a in range(m):
+        r = a
+        while owner[r] != r:
+            r = owner[r]
+        owner[a] = r
     return compact(owner[labels])
 
 
 def grow_into(work, todo):
-    """In place: spread the labels of work (0 = none) into the cells of todo by 3x3 dilation until
-    nothing changes; every few rounds the work shrinks to the box around the remaining cells."""
-    kernel = np.ones((3, 3), np.uint8)
-    r0, r1, c0, c1 = 0, work.shape[0], 0, work.shape[1]
-    rounds = 0
-    while True:
-        if rounds % 4 == 3:
-            rows = np.nonzero(todo[r0:r1, c0:c1].any(axis=1))[0]
-            if len(rows) == 0:
-                return
-            cols = np.nonzero(todo[r0:r1, c0:c1].any(axis=0))[0]
-            r0, r1 = max(r0 + rows[0] - 1, 0), min(r0 + rows[-1] + 2, work.shape[0])
-            c0, c1 = max(c0 + cols[0] - 1, 0), min(c0 + cols[-1] + 2, work.shape[1])
-        rounds += 1
-        w = work[r0:r1, c0:c1]
-        t = todo[r0:r1, c0:c1]
-        grown = cv2.dilate(w, kernel)
-        fill = t & (grown > 0)
+    """In place: spread the labels of work (0 = none) into the cells of todo by rounds of 3x3
+    dilation (a cell takes the largest label around it) until nothing changes; todo keeps the cells
+    never reached. Each round visits only the cells still to do."""
+    if work.size == 0 or not todo.any():
+        return
+    rows, cols = work.shape
+    stride = cols + 2
+    grid = np.zeros((rows + 2, stride), dtype=work.dtype)
+    grid[1:-1, 1:-1] = work
+    flat = grid.ravel()
+    r, c = np.nonzero(todo)
+    idx = (r + 1) * stride + (c + 1)
+    offsets = [-stride - 1, -stride, -stride + 1, -1, 1, stride - 1, stride, stride + 1]
+    while len(idx):
+        best = flat[idx + offsets[0]]
+        for o in offsets[1:]:
+            np.maximum(best, flat[idx + o], out=best)
+        fill = best > 0
         if not fill.any():
-            return
-        w[fill] = grown[fill]
-        t &= ~fill
+            break
+        flat[idx[fill]] = best[fill]
+        idx = idx[~fill]
+    work[...] = grid[1:-1, 1:-1]
+    todo[...] = False
+    todo[idx // stride - 1, idx % stride - 1] = True
 
 
 def fine_labels(free_padded, graph, node_labels, full_nodes=None, block=1):
@@ -268,11 +334,14 @@ def fine_labels(free_padded, graph, node_labels, full_nodes=None, block=1):
     return lab
 
 
-def passage_widths(lab, clearance_cells, resolution, margin, depth):
+def passage_widths(lab, clearance_cells, resolution, margin, depth, memo=None, base=(0, 0)):
     """For each pair of labels touching through 4-neighbour free cells: the width (m) of the widest
     passage between them near their border, i.e. 2 * t - 0.5 cells where t is the largest clearance
     such that cells of clearance >= t still connect the two labels inside a window around the border
-    (the saddle of the clearance), between cells at least depth cells away from the border. Returns {(a, b): (width_m, border_cells)} with a < b."""
+    (the saddle of the clearance), between cells at least depth cells away from the border. Returns {(a, b): (width_m, border_cells)} with a < b.
+    memo: optional (old, new) dicts: widths of windows seen before (same cells of the two labels
+    and the same clearance at the same lattice place, base = lattice cell of lab[0, 0]) are taken
+    from old; every width goes into new."""
     pairs = []
     for sa, sb in (((slice(None), slice(0, -1)), (slice(None), slice(1, None))),
                    ((slice(0, -1), slice(None)), (slice(1, None), slice(None)))):
@@ -302,6 +371,14 @@ def passage_widths(lab, clearance_cells, resolution, margin, depth):
         cc1 = min(int(c[s0:s1].max()) + margin + 2, lab.shape[1])
         win = lab[rr0:rr1, cc0:cc1]
         in_a, in_b = win == pa, win == pb
+        if memo is not None:
+            key = (rr0 + base[0], cc0 + base[1], win.shape, hash(np.packbits(in_a).tobytes()),
+                   hash(np.packbits(in_b).tobytes()), hash(clearance_cells[rr0:rr1, cc0:cc1].tobytes()))
+            value = memo[0].get(key)
+            if value is not None:
+                out[(pa, pb)] = value
+                memo[1][key] = value
+                continue
         # Paths start and end at least `depth` cells from the border (when the regions reach that
         # far), so that a region's stray tip across a door does not hide the door.
         near = np.ones(win.shape, dtype=np.uint8)
@@ -332,12 +409,15 @@ def passage_widths(lab, clearance_cells, resolution, margin, depth):
                 hi_i = mid - 1
         t = float(levels[lo_i])
         out[(pa, pb)] = (max(2.0 * t - 0.5, 1.0) * resolution, int(s1 - s0))
+        if memo is not None:
+            memo[1][key] = out[(pa, pb)]
     return out
 
 
 def hull_area_cells(mask):
     """Area (cells) of the convex hull of the cells of mask (cells as unit squares)."""
-    contours, _ = cv2.findContours(mask.astype(np.uint8), cv2.RETR_EXTERNAL, cv2.CHAIN_APPROX_SIMPLE)
+    img = mask.view(np.uint8) if mask.dtype == bool and mask.flags.c_contiguous else mask.astype(np.uint8)
+    contours, _ = cv2.findContours(img, cv2.RETR_EXTERNAL, cv2.CHAIN_APPROX_SIMPLE)
     if not contours:
         return 0.0
     pts = np.concatenate(contours).reshape(-1, 2).astype(np.float64)

@@ -4,6 +4,7 @@ import math
 
 import numpy as np
 import scipy.ndimage as ndi
+import scipy.sparse as sp
 import scipy.sparse.csgraph as csgraph
 from scipy.optimize import linear_sum_assignment
 
@@ -38,10 +39,70 @@ class MapContext:
         return padded[pr:pr + self.grid.shape[0], pc:pc + self.grid.shape[1]]
 
 
-def cluster_mutable(ctx, base_labels, mutable):
+def stick_to_previous(labels, prev, mutable, graph, share, tolerance=0.1):
+    """Keep old borders where the re-clustering only moved them. labels: clusters over all nodes
+    (0..m-1); prev: region id of each node at the last output (0 = new node). Each old region of the
+    mutable part has a home cluster (maximum-overlap matching); a group of its nodes that the
+    re-clustering put into another cluster X goes back home when it touches the home cluster, is at
+    most share of X, and the old border is no wider than the new one (passage after the move <= (1 +
+    tolerance) * passage between X and home): a border moved along a corridor or inside a room
+    returns, a border that moved to a door stays there (a region seen early through a door does not
+    keep a wedge of the room). Returns labels."""
+    old = mutable & (prev > 0)
+    if share <= 0 or not old.any():
+        return labels
+    m = labels.max() + 1
+    seen = prev > 0
+    ids, col_all = np.unique(prev[seen], return_inverse=True)
+    overlap = np.zeros((m, len(ids)))
+    np.add.at(overlap, (labels[seen], col_all), 1)
+    ri, ci = linear_sum_assignment(-overlap)
+    home = np.full(len(ids), -1, dtype=np.int64)
+    good = overlap[ri, ci] > 0
+    home[ci[good]] = ri[good]
+    idx = np.nonzero(old)[0]
+    col = np.searchsorted(ids, prev[idx])
+    target = home[col]
+    away = (target >= 0) & (target != labels[idx])
+    if not away.any():
+        return labels
+    idx, target = idx[away], target[away]
+    keys, inverse, size = np.unique(labels[idx] * m + target, return_inverse=True, return_counts=True)
+    count = np.bincount(labels, minlength=m)
+    coo = sp.triu(graph.bottleneck, k=1).tocoo()
+    ei, ej, ev = coo.row, coo.col, coo.data
+    li, lj = labels[ei], labels[ej]
+    out = labels.copy()
+    for k in np.argsort(size, kind="stable").tolist():
+        x, h = divmod(int(keys[k]), m)
+        if size[k] >= count[x] or size[k] > share * count[x]:
+            continue
+        members = idx[inverse == k]
+        in_group = np.zeros(len(labels), dtype=bool)
+        in_group[members] = True
+        gi, gj = in_group[ei], in_group[ej]
+        # Passage between X and home now, and between X without the group and home with it.
+        now = ((li == x) & (lj == h)) | ((li == h) & (lj == x))
+        if not np.any(now & (gi | gj)):
+            continue  # the group does not touch home
+        ax = (li == x) & ~gi
+        bx = (lj == x) & ~gj
+        after = (ax & ((lj == h) | gj)) | (bx & ((li == h) | gi))
+        p_now = ev[now].max() if now.any() else 0.0
+        p_after = ev[after].max() if after.any() else 0.0
+        if p_after <= (1.0 + tolerance) * p_now + 1e-9:
+            out[members] = h
+            li = out[ei]
+            lj = out[ej]
+            count = np.bincount(out, minlength=m)
+    return compact(out)
+
+
+def cluster_mutable(ctx, base_labels, mutable, prev=None):
     """Labels over all free nodes: nodes not mutable keep base_labels (>= 0); mutable nodes are
-    re-clustered, cleaned, refined and merged. Returns (labels 0..m-1, fixed_label bool per label
-    telling which labels hold non-mutable nodes)."""
+    re-clustered, cleaned, refined and merged (with prev, the ids at the last output, old borders
+    that moved only a little are kept: stick_to_previous). Returns (labels 0..m-1, fixed_label bool
+    per label telling which labels hold non-mutable nodes)."""
     g, p = ctx.graph, ctx.params
     n = g.n
     labels = np.full(n, -1, dtype=np.int64)
@@ -54,25 +115,37 @@ def cluster_mutable(ctx, base_labels, mutable):
         labels[idx] = cluster_nodes(sub, g.node_area, p) + offset
     labels = compact(labels)
 
+    # Free area of each node: regions are measured by their free cells, so that a sliver of partly
+    # free nodes along a wall counts as what it is.
+    free_area = (ctx.nodes.free_fraction[g.rc[:, 0], g.rc[:, 1]] * g.node_area) if n else np.zeros(0)
+
     def fixed_flags(lab):
         flags = np.zeros(lab.max() + 1 if len(lab) else 0, dtype=bool)
         flags[lab[fixed_nodes]] = True
         return flags
 
-    labels = absorb_small(labels, g.weights, g.node_area, p.min_region_area, frozen=fixed_flags(labels))
+    labels = absorb_small(labels, g.weights, free_area, p.min_region_area, frozen=fixed_flags(labels))
+    if prev is not None and p.stick_share > 0 and n:
+        labels = stick_to_previous(labels, prev, mutable, g, p.stick_share, p.stick_tolerance)
+        labels = absorb_small(labels, g.weights, free_area, p.min_region_area, frozen=fixed_flags(labels))
     if p.k_mode != "fixed":
         if p.refine_boundaries:
             labels = refine_borders(labels, g.weights, g.clearance, mutable)
+            if prev is not None and p.stick_share > 0:
+                labels = stick_to_previous(labels, prev, mutable, g, p.stick_share, p.stick_tolerance)
         flags = fixed_flags(labels)
         mutable_label = np.zeros(len(flags), dtype=bool)
         mutable_label[labels[mutable]] = True
-        labels = merge_wide_passages(labels, g, p.merge_ratio, mutable_label, flags)
-        labels = absorb_small(labels, g.weights, g.node_area, p.min_region_area, frozen=fixed_flags(labels))
+        hops = int(math.ceil(p.local_merge_radius / p.edge_radius - 1e-9))
+        labels = merge_wide_passages(labels, g, p.merge_ratio, mutable_label, flags, p.local_merge_ratio, hops)
+        labels = absorb_small(labels, g.weights, free_area, p.min_region_area, frozen=fixed_flags(labels))
     return labels, fixed_flags(labels) if n else np.zeros(0, bool)
 
 
-def describe_regions(ctx, node_labels, label_ids):
-    """Fine labels, Regions and Edges from node labels (0..m-1) and the id of each label."""
+def describe_regions(ctx, node_labels, label_ids, cache=None):
+    """Fine labels, Regions and Edges from node labels (0..m-1) and the id of each label. cache: a
+    dict kept between calls (IncrementalSegmenter): convexity and passage widths of regions whose
+    fine cells did not change are reused."""
     g, res = ctx.graph, ctx.resolution
     m = len(label_ids)
     full = ctx.nodes.free & (ctx.nodes.free_count == ctx.nodes.block ** 2)
@@ -84,39 +157,81 @@ def describe_regions(ctx, node_labels, label_ids):
     regions = []
     centroid_node = np.zeros(m, dtype=np.int64)
     objects = ndi.find_objects(fine, max_label=m) if fine.size else []
-    counts = np.bincount(fine.ravel(), minlength=m + 1)
+    flat = fine.ravel()
+    counts = np.bincount(flat, minlength=m + 1)
+    # Sums of the row and column of the labelled cells, per label (only the labelled cells visited).
+    # (One-off runs take them from each region's mask instead.)
+    if cache is not None:
+        cells = np.flatnonzero(flat)
+        cell_label = flat[cells]
+        cell_row, cell_col = np.divmod(cells, max(fine.shape[1], 1))
+        row_sum = np.bincount(cell_label, weights=cell_row, minlength=m + 1)
+        col_sum = np.bincount(cell_label, weights=cell_col, minlength=m + 1)
+    old_regions = cache.get("regions", {}) if cache is not None else {}
+    new_regions = {}
+    # Lattice cell of the padded grid's cell (0, 0): signatures do not depend on the map's origin.
+    base = (int(round(oy / res)), int(round(ox / res)))
+    by_label = np.argsort(node_labels, kind="stable")
+    members = np.split(by_label, np.cumsum(np.bincount(node_labels, minlength=m))[:-1]) if m else []
     for lab in range(m):
         sl = objects[lab]
-        nodes_of = np.nonzero(node_labels == lab)[0]
+        nodes_of = members[lab]
         if sl is None or counts[lab + 1] == 0:
             # No fine cell reached (cannot happen for a node with an anchor); use node centres.
             cx, cy = g.xy[nodes_of].mean(axis=0)
             area, convexity = len(nodes_of) * g.node_area, 1.0
         else:
-            mask = fine[sl] == lab + 1
-            rr, cc = np.nonzero(mask)
-            rr = rr + sl[0].start
-            cc = cc + sl[1].start
-            cx = ox + (cc.mean() + 0.5) * res
-            cy = oy + (rr.mean() + 0.5) * res
-            tr, tc = (cy - oy) / res - 0.5, (cx - ox) / res - 0.5
-            ir, ic = int(round(tr)), int(round(tc))
-            if not (0 <= ir < fine.shape[0] and 0 <= ic < fine.shape[1] and fine[ir, ic] == lab + 1):
-                k = np.argmin((rr - tr) ** 2 + (cc - tc) ** 2)
-                cx = ox + (cc[k] + 0.5) * res
-                cy = oy + (rr[k] + 0.5) * res
-            area = counts[lab + 1] * res * res
-            hull = hull_area_cells(mask)
-            convexity = min(1.0, counts[lab + 1] / hull) if hull > 0 else 1.0
+            n_cells = counts[lab + 1]
+            mask = None
+            if cache is not None:
+                mr, mc = row_sum[lab + 1] / n_cells, col_sum[lab + 1] / n_cells
+            else:
+                mask = fine[sl] == lab + 1
+                per_row = np.count_nonzero(mask, axis=1)
+                per_col = np.count_nonzero(mask, axis=0)
+                mr = float(per_row @ np.arange(len(per_row))) / n_cells + sl[0].start
+                mc = float(per_col @ np.arange(len(per_col))) / n_cells + sl[1].start
+            sig = (int(n_cells), sl[0].start + base[0], sl[0].stop + base[0], sl[1].start + base[1],
+                   sl[1].stop + base[1], round(mr + base[0], 6), round(mc + base[1], 6))
+            cached = old_regions.get(sig)
+            cx = ox + (mc + 0.5) * res
+            cy = oy + (mr + 0.5) * res
+            if cached is not None:
+                cr, cc_, convexity = cached
+                cx, cy = ox + (cc_ - base[1] + 0.5) * res, oy + (cr - base[0] + 0.5) * res
+            else:
+                if mask is None:
+                    mask = fine[sl] == lab + 1
+                ir, ic = int(round(mr)), int(round(mc))
+                if not (0 <= ir < fine.shape[0] and 0 <= ic < fine.shape[1] and fine[ir, ic] == lab + 1):
+                    rr, cc = np.nonzero(mask)
+                    rr = rr + sl[0].start
+                    cc = cc + sl[1].start
+                    k = np.argmin((rr - mr) ** 2 + (cc - mc) ** 2)
+                    ir, ic = int(rr[k]), int(cc[k])
+                else:
+                    ir, ic = mr, mc
+                cx = ox + (ic + 0.5) * res
+                cy = oy + (ir + 0.5) * res
+                hull = hull_area_cells(mask)
+                convexity = min(1.0, n_cells / hull) if hull > 0 else 1.0
+                cached = (ir + base[0], ic + base[1], convexity)
+            new_regions[sig] = cached
+            area = n_cells * res * res
         d = (g.xy[nodes_of, 0] - cx) ** 2 + (g.xy[nodes_of, 1] - cy) ** 2
         centroid_node[lab] = nodes_of[np.argmin(d)]
         rc = [(int(a), int(b)) for a, b in g.rc[nodes_of]]
         regions.append(Region(int(label_ids[lab]), (float(cx), float(cy)), float(area), float(convexity), rc))
+    memo = None
+    if cache is not None:
+        cache["regions"] = new_regions
+        memo = (cache.get("pairs", {}), {})
+        cache["pairs"] = memo[1]
     edges = []
     if m > 1:
         depth = int(round(1.5 * ctx.nodes.block))
         margin = depth + max(2 * ctx.nodes.block, int(round(1.0 / res)))
-        widths = passage_widths(fine, ctx.clearance, res, margin, depth)
+        widths = passage_widths(fine, ctx.clearance, res, margin, depth, memo, base)
         if widths:
             touching = sorted(widths)
             lengths = g.lengths
@@ -150,7 +265,7 @@ def describe_regions(ctx, node_labels, label_ids):
                 lo, hi = sorted((ra.id, rb.id))
                 edges.append(Edge(int(lo), int(hi), distance, float(widths[(a, b)][0])))
     edges.sort(key=lambda e: (e.a, e.b))
-    labels_out = ids[ctx.crop(fine)].astype(np.int32)
+    labels_out = ids[ctx.crop(fine)]
     node_ids = np.zeros(ctx.nodes.shape, dtype=np.int32)
     if g.n:
         node_ids[g.rc[:, 0], g.rc[:, 1]] = ids[node_labels + 1]
@@ -238,6 +353,7 @@ class IncrementalSegmenter:
         self._last_nodes = None
         self._last_ids = None  # node grid of region ids at the last output
         self._last = None
+        self._describe_cache = {}
         if not hasattr(self, "_next_id"):
             self._next_id = 1
             self._revision = 0
@@ -298,7 +414,18 @@ class IncrementalSegmenter:
         if p.recluster == "all":
             affected_ids = set(np.unique(prev).tolist()) - {0}
         mutable = (prev == 0) | np.isin(prev, list(affected_ids))
-        labels, fixed_label = cluster_mutable(ctx, prev, mutable)
+        if p.recluster == "window" and g.n and self._last_ids is not None:
+            # Only the part of the affected regions near the change: free nodes within window_radius
+            # (along the graph) of an updated node or of a node next to one.
+            near = ndi.binary_dilation(upd, structure=np.ones((5, 5), dtype=bool))
+            sources = np.nonzero(near[g.rc[:, 0], g.rc[:, 1]])[0]
+            if len(sources):
+                dist = csgraph.dijkstra(g.lengths, directed=False, indices=sources, min_only=True,
+                                        limit=p.window_radius)
+                mutable = (prev == 0) | (mutable & np.isfinite(dist))
+            else:
+                mutable = prev == 0
+        labels, fixed_label = cluster_mutable(ctx, prev, mutable, prev)
         m = labels.max() + 1 if g.n else 0
         label_ids = np.zeros(m, dtype=np.int64)
         taken = set()
@@ -334,7 +461,7 @@ class IncrementalSegmenter:
         self._next_id += len(unnamed)
         region_ids, labels = np.unique(node_ids, return_inverse=True)
         label_ids = region_ids
-        fine, regions, edges, node_ids = describe_regions(ctx, labels, label_ids.tolist())
+        fine, regions, edges, node_ids = describe_regions(ctx, labels, label_ids.tolist(), self._describe_cache)
         self._revision += 1
         self._last_nodes = ctx.nodes
         self._last_ids = node_ids

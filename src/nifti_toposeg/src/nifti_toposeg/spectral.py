@@ -14,6 +14,14 @@ EIG_TOL = 1e-5  # clustering needs the eigenvectors' shape, not machine precisio
 DENSE_MAX = 160  # up to this many nodes a dense eigensolver beats shift-invert ARPACK's set-up cost
 
 
+def shift_inverse(A):
+    """x -> A^-1 x for the symmetric positive definite sparse A by a sparse LU with a minimum-degree
+    ordering of A + A^T (about half the fill-in and time of the default column ordering on these
+    planar graphs)."""
+    lu = sla.splu(A.tocsc(), permc_spec="MMD_AT_PLUS_A", options=dict(SymmetricMode=True))
+    return sla.LinearOperator(A.shape, matvec=lu.solve, dtype=np.float64)
+
+
 def smallest_eigenpairs(W, k, laplacian="sym"):
     """The k smallest eigenvalues and eigenvectors of the normalized Laplacian of affinity W (sparse,
     connected). 'sym': L_sym = I - D^-1/2 W D^-1/2; 'rw': L_rw = I - D^-1 W, i.e. (D - W) v = lambda D v."""
@@ -32,10 +40,12 @@ def smallest_eigenpairs(W, k, laplacian="sym"):
     elif laplacian == "sym":
         dis = sp.diags(1.0 / np.sqrt(d))
         L = (sp.identity(n, format="csc") - dis @ W @ dis).tocsc()
-        vals, vecs = sla.eigsh(L, k=k, sigma=SHIFT, which="LM", tol=EIG_TOL)
+        vals, vecs = sla.eigsh(L, k=k, sigma=SHIFT, which="LM", tol=EIG_TOL,
+                               OPinv=shift_inverse(L - SHIFT * sp.identity(n, format="csc")))
     else:
         L = (sp.diags(d) - W).tocsc()
-        vals, vecs = sla.eigsh(L, k=k, M=sp.diags(d).tocsc(), sigma=SHIFT, which="LM", tol=EIG_TOL)
+        M = sp.diags(d).tocsc()
+        vals, vecs = sla.eigsh(L, k=k, M=M, sigma=SHIFT, which="LM", tol=EIG_TOL, OPinv=shift_inverse(L - SHIFT * M))
     order = np.argsort(vals)
     return vals[order], vecs[:, order]
 
@@ -55,6 +65,9 @@ def kmeans_rows(U, k, random_state, n_init=2, max_iter=40):
         return np.arange(n, dtype=np.int64)
     rng = np.random.RandomState(random_state)
     sq = np.einsum("ij,ij->i", U, U)
+    dims = U.shape[1]
+    flat_u = U.ravel()
+    dim_index = np.arange(dims)
     best_labels, best_cost = None, np.inf
     for _ in range(n_init):
         centres = np.empty((k, U.shape[1]))
@@ -76,7 +89,9 @@ def kmeans_rows(U, k, random_state, n_init=2, max_iter=40):
                 break
             labels = new
             counts = np.bincount(labels, minlength=k)
-            sums = np.stack([np.bincount(labels, weights=U[:, d], minlength=k) for d in range(U.shape[1])], axis=1)
+            # Per-cluster sums of every column at once (the same summation order as column by column).
+            sums = np.bincount((labels[:, None] * dims + dim_index).ravel(), weights=flat_u,
+                               minlength=k * dims).reshape(k, dims)
             empty = counts == 0
             centres[~empty] = sums[~empty] / counts[~empty, None]
             if empty.any():
