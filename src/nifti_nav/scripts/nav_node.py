@@ -17,7 +17,9 @@ path length left, but never shorter than the stopping distance plus ~control_lat
 within twice the goal tolerance of the goal ends the drive there), ~max_recoveries 2, ~frontier_min_size 5 cells, ~frontier_timeout 90 s, ~node_goal_radius
 2.0 m (GotoNode drives to the free point nearest the node's centroid within this),
 ~footprint_clearing_radius (robot_radius + 0.15 m: unknown cells this close to the robot count as free),
-~scan_memory 3.0 s (laser points kept in the odom frame for the arc check: the sides the laser does not see),
+~scan_memory 1.5 m (laser points kept in the odom frame for the arc check, the sides the laser does not see,
+until the robot has travelled this far since, a radian of turning counting as 0.5 m: standing still forgets
+nothing),
 ~obstacle_memory 15 s (laser points near the robot where the way was blocked are marked in the costmap this long),
 ~frontier_seen_fraction 0.25 (explore: the drive to a frontier ends once less of it than this is still open),
 ~frontier_max_pocket_area 16 m^2 (explore: enclosed unknown pockets this small, inside objects or in their
@@ -97,8 +99,9 @@ class NavNode:
         self.map_frame = p("map_frame", "map")
         self.base_frame = p("base_frame", "base_link")
         self.odom_frame = p("odom_frame", "odom")
-        self.scan_memory = float(p("scan_memory", 3.0))
-        self.memory = collections.deque()
+        self.scan_memory = float(p("scan_memory", 1.5))
+        self.memory = collections.deque()  # (odometer, odom pose, (N, 2) points in odom)
+        self.odometer = 0.0
         self.obstacles = collections.deque()  # (expiry, (N, 2) map points) where the way was blocked
         # Replanning runs beside the control loop, which keeps following the old path meanwhile.
         self.planner_pool = concurrent.futures.ThreadPoolExecutor(max_workers=1)
@@ -251,8 +254,8 @@ class NavNode:
         """Whether the live scan blocks the arc of (v, w) over the blocked horizon, but not beyond the
         `remaining` path length (a goal near a wall is not blocked by it), or /collision fired just now."""
         with self.lock:
-            scan, collision = self.scan, self.last_collision
-        if collision is not None and (rospy.Time.now() - collision).to_sec() < 0.5 and v != 0.0:
+            scan = self.scan
+        if v != 0.0 and self.touched():
             return True
         if scan is None or (v == 0.0 and w == 0.0):
             return False
@@ -260,6 +263,12 @@ class NavNode:
         if points is None:
             return True  # cannot place the scan: do not drive blind
         return points_blocked(points, v, w, self.footprint_radius, self.horizon(v, remaining))
+
+    def touched(self):
+        """Whether /collision reported a contact during the last 0.5 s."""
+        with self.lock:
+            collision = self.last_collision
+        return collision is not None and (rospy.Time.now() - collision).to_sec() < 0.5
 
     def horizon(self, v, remaining):
         """Seconds of the arc to check: blocked_horizon, but not beyond the path left (a goal near a wall is
@@ -309,8 +318,8 @@ class NavNode:
         return False
 
     def remembered_points(self, scan):
-        """Laser points of the last ~scan_memory seconds in the current base_link frame (points that left the
-        forward field of view still guard the robot's sides), or None while the laser cannot be placed."""
+        """Laser points seen during the last ~scan_memory of travel, in the current base_link frame (points that
+        left the forward field of view still guard the robot's sides), or None while the laser cannot be placed."""
         mount = self.sensor_mount(scan.header.frame_id)
         try:
             t = self.tf_buffer.lookup_transform(self.odom_frame, self.base_frame, rospy.Time(0), rospy.Duration(0.1))
@@ -323,14 +332,21 @@ class NavNode:
         if t is None or self.scan_memory <= 0:
             return points
         x, y, th = t.transform.translation.x, t.transform.translation.y, yaw_of(t.transform.rotation)
-        now = scan.header.stamp.to_sec()
-        if not self.memory or self.memory[-1][0] < now:
-            c, s = math.cos(th), math.sin(th)  # this scan in odom
-            self.memory.append((now, np.stack([x + c * points[:, 0] - s * points[:, 1],
-                                               y + s * points[:, 0] + c * points[:, 1]], axis=1)))
-        while self.memory and self.memory[0][0] < now - self.scan_memory:
+        c, s = math.cos(th), math.sin(th)  # this scan in odom
+        in_odom = np.stack([x + c * points[:, 0] - s * points[:, 1], y + s * points[:, 0] + c * points[:, 1]], axis=1)
+        if self.memory:
+            _, (px, py, pth), _ = self.memory[-1]
+            step = math.hypot(x - px, y - py) + 0.5 * abs(wrap(th - pth))
+            if step < 0.01:
+                self.memory[-1] = (self.odometer, self.memory[-1][1], in_odom)  # standing still: the newest scan
+            else:
+                self.odometer += step
+                self.memory.append((self.odometer, (x, y, th), in_odom))
+        else:
+            self.memory.append((self.odometer, (x, y, th), in_odom))
+        while self.memory and self.memory[0][0] < self.odometer - self.scan_memory:
             self.memory.popleft()
-        every = np.concatenate([p for _, p in self.memory])
+        every = np.concatenate([p for _, _, p in self.memory])
         c, s = math.cos(th), math.sin(th)  # odom -> current base_link
         dx, dy = every[:, 0] - x, every[:, 1] - y
         return np.stack([c * dx + s * dy, -s * dx + c * dy], axis=1)
@@ -415,7 +431,8 @@ class NavNode:
                 if self.blocked(v, w, remaining):
                     if remaining <= 2.0 * self.follower.goal_tolerance:
                         return REACHED, "stopped %.2f m before the goal: obstacle ahead" % remaining
-                    alternative = self.alternative(v, w, remaining)
+                    # After a contact the laser has missed something: no alternative arc, recover.
+                    alternative = None if self.touched() else self.alternative(v, w, remaining)
                     if alternative is None:
                         recoveries += 1
                         if recoveries > self.max_recoveries:
