@@ -2,6 +2,7 @@
 """SLAM accuracy and speed on the MIT CSAIL log (Kummerle et al. 2009 relations), on one core.
 
     source devel/setup.bash && .venv/bin/python tests/bench/slam_csail.py [--fractions 0.25,0.5,1] [--json PATH]
+        [--tool PATH] [option=value ...]
 
 Runs devel/lib/nifti_slam/carmen_slam (the same core as the node) on growing prefixes of the log and scores
 each with the relations inside it. Flat JSON keys are those of the full log; per prefix they carry a suffix
@@ -70,9 +71,11 @@ def main():
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--fractions", default="0.25,0.5,1.0")
     parser.add_argument("--json", type=Path)
+    parser.add_argument("--tool", type=Path, default=ROOT / "devel" / "lib" / "nifti_slam" / "carmen_slam",
+                        help="the carmen_slam binary (default: this workspace's devel space)")
     parser.add_argument("options", nargs="*", help="SLAM options as name=value (see carmen_slam)")
     args = parser.parse_args()
-    tool = ROOT / "devel" / "lib" / "nifti_slam" / "carmen_slam"
+    tool = args.tool
     if not tool.exists() or not (DATA / "mit-csail.clf").exists():
         print("slam_csail: needs a built workspace (%s) and ../shared/data/slam" % tool, file=sys.stderr)
         return 1

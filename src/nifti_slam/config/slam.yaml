@@ -8,7 +8,8 @@ linear_update: 0.5
 angular_update: 0.25
 temporal_update: -1.0
 odometry_jump_limit: 3.0   # m
-beam_upsampling: 1
+exact_insertion_angles: 1  # grid insertion at the true beam angles (MRPT's own is off by up to one beam)
+beam_upsampling: 1         # > 1 hurts the real laser (ICP on interpolated points)
 resolution: 0.07
 initial_half_size: 10.0
 max_insertion_range: 30.0

@@ -1,6 +1,8 @@
 #include "nifti_slam/rbpf_slam.h"
 
+#include <mrpt/bayes/CParticleFilter.h>
 #include <mrpt/config/CConfigFileMemory.h>
+#include <mrpt/maps/CMultiMetricMapPDF.h>
 #include <mrpt/maps/CMultiMetricMap.h>
 #include <mrpt/maps/COccupancyGridMap2D.h>
 #include <mrpt/obs/CActionCollection.h>
@@ -145,6 +147,7 @@ std::vector<std::pair<std::string, double>> optionValues(const RbpfOptions& opti
     out.emplace_back(f.name, f.real ? *f.real(copy) : static_cast<double>(*f.integer(copy)));
   }
   out.emplace_back("no_return_as_free", options.no_return_as_free ? 1.0 : 0.0);
+  out.emplace_back("exact_insertion_angles", options.exact_insertion_angles ? 1.0 : 0.0);
   out.emplace_back("seed", options.seed);
   return out;
 }
@@ -153,6 +156,10 @@ std::string setOption(RbpfOptions& options, const std::string& name, double valu
   if (!std::isfinite(value)) return name + ": value must be finite";
   if (name == "no_return_as_free") {
     options.no_return_as_free = value != 0.0;
+    return {};
+  }
+  if (name == "exact_insertion_angles") {
+    options.exact_insertion_angles = value != 0.0;
     return {};
   }
   if (name == "seed") {
@@ -181,7 +188,7 @@ struct RbpfSlam::Impl {
   RbpfOptions options;
   mrpt::slam::CMetricMapBuilderRBPF::TConstructionOptions construction;
   mrpt::obs::CActionRobotMovement2D::TMotionModelOptions motion;
-  std::unique_ptr<mrpt::slam::CMetricMapBuilderRBPF> builder;
+  std::unique_ptr<mrpt::maps::CMultiMetricMapPDF> set;  // particles: paths, maps, weights
   bool started = false;
   Pose2D last_update_odometry, last_odometry;
   double last_stamp = 0.0;
@@ -190,17 +197,51 @@ struct RbpfSlam::Impl {
 
   void start() {
     mrpt::random::getRandomGenerator().randomize(options.seed);
-    builder = std::make_unique<mrpt::slam::CMetricMapBuilderRBPF>(construction);
-    builder->setVerbosityLevel(mrpt::system::LVL_ERROR);
-    builder->initialize();
+    set = std::make_unique<mrpt::maps::CMultiMetricMapPDF>(construction.PF_options, construction.mapsInitializers,
+                                                           construction.predictionOptions);
+    set->setVerbosityLevel(mrpt::system::LVL_ERROR);
     started = false;
     update_log.clear();
     odometry_jumps = 0;
   }
 
+  // Lets MRPT insert observations into the particles' grids itself, or not.
+  void setGridInsertion(bool enabled) {
+    for (auto& particle : set->m_particles) {
+      auto& maps = particle.d->mapTillNow;
+      for (size_t g = 0; g < maps.countMapsByClass<mrpt::maps::COccupancyGridMap2D>(); ++g) {
+        maps.mapByClass<mrpt::maps::COccupancyGridMap2D>(g)->genericMapParams.enableObservationInsertion = enabled;
+      }
+    }
+  }
+
+  // Inserts `scan` (the one the filter matched, beams spaced aperture / (N - 1) from -aperture / 2) into every
+  // particle's grid at the particle's new pose, with the true beam angles: MRPT's grid insertion casts beam i
+  // at -aperture' / 2 + i * aperture' / N, so the copy gets aperture' = N * increment and its sensor turned by
+  // half an increment, which puts beam i at -aperture / 2 + i * increment, where the matcher put it.
+  void insertIntoGrids(const mrpt::obs::CObservation2DRangeScan& scan) {
+    mrpt::obs::CObservation2DRangeScan shifted(scan);
+    const size_t n = scan.getScanSize();
+    const double increment = scan.aperture / static_cast<double>(n - 1);
+    shifted.aperture = static_cast<float>(increment * n);
+    const auto& mount = scan.sensorPose;
+    shifted.sensorPose = mrpt::poses::CPose3D(mount.x(), mount.y(), mount.z(), mount.yaw() + 0.5 * increment,
+                                              mount.pitch(), mount.roll());
+    for (auto& particle : set->m_particles) {
+      const mrpt::poses::CPose3D pose(particle.d->robotPath.back());
+      auto& maps = particle.d->mapTillNow;
+      for (size_t g = 0; g < maps.countMapsByClass<mrpt::maps::COccupancyGridMap2D>(); ++g) {
+        const auto grid = maps.mapByClass<mrpt::maps::COccupancyGridMap2D>(g);
+        grid->genericMapParams.enableObservationInsertion = true;
+        grid->insertObservation(shifted, pose);
+        grid->genericMapParams.enableObservationInsertion = false;
+      }
+    }
+  }
+
   Pose2D bestUpdatePose() const {
     mrpt::poses::CPose3DPDFParticles pdf;
-    builder->mapPDF.getEstimatedPosePDF(pdf);
+    set->getEstimatedPosePDF(pdf);
     const auto mean = pdf.getMeanVal();
     return {mean.x(), mean.y(), mean.yaw()};
   }
@@ -255,9 +296,13 @@ bool RbpfSlam::addScan(const Pose2D& odometry, const LaserScan& scan, double sta
   auto obs = std::make_shared<mrpt::obs::CObservation2DRangeScan>();
   const size_t n = scan.ranges.size();
   // MRPT 2.5 is inconsistent about beam angles: points maps (ICP, likelihood field) space N beams by
-  // aperture / (N - 1), the occupancy-grid insertion by aperture / N. The mismatch (up to one beam increment)
-  // rotates every inserted scan against its matched pose. Upsampling the scan by beam_upsampling (ranges
-  // interpolated along surfaces, never across a depth jump or a no-return) shrinks it by that factor.
+  // aperture / (N - 1) from -aperture / 2, the occupancy-grid insertion by aperture / N. Uncorrected, the
+  // mismatch (0 at the first beam, one increment at the last) rotates and shrinks every inserted scan against
+  // the pose it was matched at, and the next scan matches the distorted map: the map and the path drift.
+  // With exact_insertion_angles the grid insertion is done here, from a copy of the scan described so that
+  // MRPT's aperture / N spacing gives the true beam angles (see insertIntoGrids). Upsampling by
+  // beam_upsampling (ranges interpolated along surfaces, never across a depth jump or a no-return) only
+  // densifies the scan (it used to be the way to shrink the mismatch).
   const size_t upsampling = static_cast<size_t>(d.options.beam_upsampling);
   const size_t slots = upsampling * (n - 1) + 1;
   obs->aperture = static_cast<float>(scan.angle_increment * (n - 1));
@@ -296,7 +341,16 @@ bool RbpfSlam::addScan(const Pose2D& odometry, const LaserScan& scan, double sta
   frame.insert(obs);
 
   try {
-    d.builder->processActionObservation(actions, frame);
+    // What CMetricMapBuilderRBPF::processActionObservation does when it updates (the gating is ours): one
+    // particle filter step, then the scan goes into every particle's map at its new pose.
+    mrpt::bayes::CParticleFilter filter;
+    filter.m_options = d.construction.PF_options;
+    filter.setVerbosityLevel(mrpt::system::LVL_ERROR);
+    filter.executeOn(*d.set, &actions, &frame);
+    d.setGridInsertion(!d.options.exact_insertion_angles);
+    d.set->insertObservation(frame);
+    if (d.options.exact_insertion_angles) d.insertIntoGrids(*obs);
+    for (auto& particle : d.set->m_particles) particle.d->mapTillNow.auxParticleFilterCleanUp();
   } catch (const std::exception& e) {
     throw std::runtime_error(std::string("MRPT rejected the update: ") + e.what());
   }
@@ -313,7 +367,7 @@ size_t RbpfSlam::odometryJumps() const { return impl_->odometry_jumps; }
 PoseWithCovariance RbpfSlam::currentPose() const {
   const Impl& d = *impl_;
   mrpt::poses::CPose3DPDFParticles pdf;
-  d.builder->mapPDF.getEstimatedPosePDF(pdf);
+  d.set->getEstimatedPosePDF(pdf);
   const auto [cov, mean] = pdf.getCovarianceAndMean();
   PoseWithCovariance out;
   const Pose2D since = compose(inverse(d.last_update_odometry), d.last_odometry);
@@ -331,18 +385,18 @@ Pose2D RbpfSlam::mapToOdom() const {
 
 std::vector<Pose2D> RbpfSlam::particles() const {
   mrpt::poses::CPose3DPDFParticles pdf;
-  impl_->builder->mapPDF.getEstimatedPosePDF(pdf);
+  impl_->set->getEstimatedPosePDF(pdf);
   std::vector<Pose2D> out;
   out.reserve(pdf.m_particles.size());
   for (const auto& p : pdf.m_particles) out.push_back({p.d.x, p.d.y, p.d.yaw});
   return out;
 }
 
-double RbpfSlam::effectiveSampleSize() const { return impl_->builder->mapPDF.ESS(); }
+double RbpfSlam::effectiveSampleSize() const { return impl_->set->ESS(); }
 
 OccupancyGrid RbpfSlam::map() const {
   OccupancyGrid out;
-  const auto* metric = impl_->builder->getCurrentlyBuiltMetricMap();
+  const auto* metric = impl_->set->getCurrentMostLikelyMetricMap();
   const auto grid = metric->mapByClass<mrpt::maps::COccupancyGridMap2D>();
   if (!grid) return out;
   out.width = static_cast<int>(grid->getSizeX());
@@ -367,11 +421,11 @@ OccupancyGrid RbpfSlam::map() const {
 std::vector<RbpfSlam::PathPoint> RbpfSlam::bestPath() const {
   const Impl& d = *impl_;
   size_t best = 0;
-  for (size_t i = 1; i < d.builder->mapPDF.particlesCount(); ++i) {
-    if (d.builder->mapPDF.getW(i) > d.builder->mapPDF.getW(best)) best = i;
+  for (size_t i = 1; i < d.set->particlesCount(); ++i) {
+    if (d.set->getW(i) > d.set->getW(best)) best = i;
   }
   std::deque<mrpt::math::TPose3D> path;
-  d.builder->mapPDF.getPath(best, path);
+  d.set->getPath(best, path);
   // The particle path holds the initial pose plus one pose per filter update after the first.
   std::vector<PathPoint> out;
   const size_t offset = path.size() >= d.update_log.size() ? path.size() - d.update_log.size() : 0;
@@ -388,6 +442,21 @@ Pose2D RbpfSlam::poseAt(const std::vector<PathPoint>& path, double stamp, const 
                              [](double t, const PathPoint& p) { return t < p.stamp; });
   const PathPoint& anchor = it == path.begin() ? path.front() : *(it - 1);
   return compose(anchor.pose, compose(inverse(anchor.odometry), odometry_at_stamp));
+}
+
+Pose2D RbpfSlam::smoothedPoseAt(const std::vector<PathPoint>& path, double stamp, const Pose2D& odometry_at_stamp) {
+  if (path.empty()) throw std::invalid_argument("empty path");
+  auto after = std::upper_bound(path.begin(), path.end(), stamp,
+                                [](double t, const PathPoint& p) { return t < p.stamp; });
+  if (after == path.begin() || after == path.end()) return poseAt(path, stamp, odometry_at_stamp);
+  const PathPoint& a = *(after - 1);
+  const PathPoint& b = *after;
+  const Pose2D from_a = compose(a.pose, compose(inverse(a.odometry), odometry_at_stamp));
+  const Pose2D from_b = compose(b.pose, compose(inverse(b.odometry), odometry_at_stamp));
+  const double s = b.stamp > a.stamp ? (stamp - a.stamp) / (b.stamp - a.stamp) : 0.0;
+  const double dyaw = std::atan2(std::sin(from_b.yaw - from_a.yaw), std::cos(from_b.yaw - from_a.yaw));
+  return {from_a.x + s * (from_b.x - from_a.x), from_a.y + s * (from_b.y - from_a.y),
+          std::atan2(std::sin(from_a.yaw + s * dyaw), std::cos(from_a.yaw + s * dyaw))};
 }
 
 std::string saveMapServerFiles(const OccupancyGrid& grid, const std::string& base_path) {

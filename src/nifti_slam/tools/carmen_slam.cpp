@@ -1,6 +1,6 @@
 // Runs a CARMEN log (FLASER lines: laser + odometry) through the SLAM core at full speed and writes the
 // final estimate of the robot pose at every laser line:
-//   carmen_slam LOG OUT_TRAJECTORY [--map BASE] [--range-max M] [option=value ...]
+//   carmen_slam LOG OUT_TRAJECTORY [--map BASE] [--range-max M] [--no-smoothing] [option=value ...]
 // Output lines: "<ipc_timestamp %.5f> x y yaw". The robot odometry (odom_x odom_y odom_theta) drives the
 // filter; the laser's mount is taken from the laser pose relative to it. Ranges at or beyond --range-max
 // (default 81 m: CARMEN writes 81.91 for a no-return) are no-returns.
@@ -41,7 +41,8 @@ bool parseFlaser(const std::string& line, LaserLine* out) {
 }
 
 int usage() {
-  std::cerr << "usage: carmen_slam LOG OUT_TRAJECTORY [--map BASE] [--range-max M] [option=value ...]\noptions:";
+  std::cerr << "usage: carmen_slam LOG OUT_TRAJECTORY [--map BASE] [--range-max M] [--no-smoothing] [option=value ...]\n"
+               "options:";
   for (const auto& [name, value] : nifti_slam::optionValues({})) std::cerr << " " << name << "=" << value;
   std::cerr << "\n";
   return 2;
@@ -55,10 +56,15 @@ int main(int argc, char** argv) {
   options.max_insertion_range = 30.0;
   std::string map_base;
   double range_max = 81.0;
+  bool smooth = true;
   for (int i = 3; i < argc; ++i) {
     const std::string arg = argv[i];
     if (arg == "--map" && i + 1 < argc) {
       map_base = argv[++i];
+      continue;
+    }
+    if (arg == "--no-smoothing") {
+      smooth = false;
       continue;
     }
     if (arg == "--range-max" && i + 1 < argc) {
@@ -108,7 +114,8 @@ int main(int argc, char** argv) {
   const auto path = slam.bestPath();
   std::ofstream out(argv[2]);
   for (const auto& l : lines) {
-    const Pose2D p = nifti_slam::RbpfSlam::poseAt(path, l.stamp, l.odometry);
+    const Pose2D p = smooth ? nifti_slam::RbpfSlam::smoothedPoseAt(path, l.stamp, l.odometry)
+                            : nifti_slam::RbpfSlam::poseAt(path, l.stamp, l.odometry);
     char row[128];
     std::snprintf(row, sizeof(row), "%.5f %.6f %.6f %.6f\n", l.stamp, p.x, p.y, p.yaw);
     out << row;

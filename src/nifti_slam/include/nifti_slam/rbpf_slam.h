@@ -1,5 +1,6 @@
-// ROS-free Rao-Blackwellized particle filter grid SLAM: a thin, validated layer over MRPT's
-// CMetricMapBuilderRBPF (Grisetti et al. 2007 optimal proposal on an occupancy grid by default).
+// ROS-free Rao-Blackwellized particle filter grid SLAM: a thin, validated layer over MRPT's RBPF
+// (CMultiMetricMapPDF + CParticleFilter as in CMetricMapBuilderRBPF; Grisetti et al. 2007 optimal proposal on
+// an occupancy grid by default), inserting scans into the grids at their true beam angles.
 #pragma once
 
 #include <array>
@@ -54,8 +55,10 @@ struct RbpfOptions {
   double motion_min_std_yaw_deg = 0.2;   // deg
   // Laser
   double laser_std = 0.01;  // m
-  // Scan slots per beam handed to MRPT; > 1 compensates MRPT's beam-angle mismatch between grid insertion
-  // and matching (see addScan). Helps an ideal simulated laser, hurts the CSAIL log: off by default.
+  // Insert scans into the grids with the beam angles the matcher uses (MRPT 2.5's own grid insertion spaces
+  // beams by aperture / N, its points maps by aperture / (N - 1); see addScan). false: MRPT's insertion.
+  bool exact_insertion_angles = true;
+  // Scan slots per beam handed to MRPT (ranges interpolated along surfaces); > 1 densifies the scan.
   int beam_upsampling = 1;
   unsigned int seed = 0;
 
@@ -119,6 +122,11 @@ class RbpfSlam {
   std::vector<PathPoint> bestPath() const;
   // Pose at any time within the run: best-path pose at the last update before `stamp`, moved on by odometry.
   static Pose2D poseAt(const std::vector<PathPoint>& path, double stamp, const Pose2D& odometry_at_stamp);
+  // Offline (the whole path known): between two updates, blends the pose carried forward by odometry from the
+  // update before `stamp` with the one carried back from the update after it, by the fraction of the time
+  // between them, so the correction of the later update is spread over the scans in between instead of
+  // appearing as a jump; before the first and after the last update it is poseAt.
+  static Pose2D smoothedPoseAt(const std::vector<PathPoint>& path, double stamp, const Pose2D& odometry_at_stamp);
 
  private:
   struct Impl;

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <limits>
 #include <random>
 
 #include "nifti_slam/rbpf_slam.h"
@@ -52,22 +53,11 @@ nifti_slam::LaserScan scanAt(const Pose2D& p, std::mt19937& rng) {
 
 }  // namespace
 
-// With an ideal laser, as here and in the simulator, config/sim.yaml's settings are needed: MRPT's grid
-// insertion and matching disagree about beam angles (compensated by beam_upsampling), and without that the
-// filter drifts by 0.4 m on this loop.
-TEST(RbpfSlam, TracksALoopWithDriftingOdometry) {
-  nifti_slam::RbpfOptions options;
-  options.particles = 30;
-  options.pf_algorithm = 0;
-  options.likelihood_std_hit = 0.2;
-  options.beam_upsampling = 8;
-  options.linear_update = 0.3;
-  options.angular_update = 0.2;
-  nifti_slam::RbpfSlam slam(options);
+// Drives a rectangle 2 m from the room's walls with odometry drifting in heading; returns the largest
+// position error of the filter's pose along the way.
+double driveRectangle(nifti_slam::RbpfSlam& slam) {
   std::mt19937 rng(4);
   std::normal_distribution<double> slip(0.0, 0.004);
-
-  // Drive a rectangle 2 m from the walls; odometry drifts in heading.
   const Pose2D start{2.0, 2.0, 0.0};
   Pose2D truth = start, odom{0, 0, 0};
   double max_error = 0.0, stamp = 0.0;
@@ -86,6 +76,33 @@ TEST(RbpfSlam, TracksALoopWithDriftingOdometry) {
       max_error = std::max(max_error, std::hypot(got.x - expected.x, got.y - expected.y));
     }
   }
+  return max_error;
+}
+
+// The defaults (MRPT's optimal proposal): 0.16 to 0.19 m worst error over seeds 0 to 3; with MRPT's own
+// grid insertion angles (exact_insertion_angles off) 0.62 to 0.94 m.
+TEST(RbpfSlam, DefaultsTrackALoopWithDriftingOdometry) {
+  nifti_slam::RbpfOptions options;
+  options.linear_update = 0.3;
+  options.angular_update = 0.2;
+  nifti_slam::RbpfSlam slam(options);
+  EXPECT_LT(driveRectangle(slam), 0.3);
+  EXPECT_EQ(slam.bestPath().size(), slam.updates());
+}
+
+// config/sim.yaml's settings (standard proposal, upsampled scans): 0.09 to 0.12 m over seeds 0 to 3 (MRPT's
+// insertion angles: 0.14 to 0.21 m).
+TEST(RbpfSlam, TracksALoopWithDriftingOdometry) {
+  nifti_slam::RbpfOptions options;
+  options.particles = 30;
+  options.pf_algorithm = 0;
+  options.likelihood_std_hit = 0.2;
+  options.beam_upsampling = 8;
+  options.linear_update = 0.3;
+  options.angular_update = 0.2;
+  nifti_slam::RbpfSlam slam(options);
+  const double max_error = driveRectangle(slam);
+  EXPECT_EQ(slam.odometryJumps(), 0u);
   EXPECT_GT(slam.updates(), 20u);
   EXPECT_LT(max_error, 0.15);
   EXPECT_EQ(slam.particles().size(), 30u);
@@ -174,9 +191,9 @@ TEST(RbpfSlam, OdometryJumpIsTakenAsNoMotion) {
 }
 
 TEST(RbpfSlam, BeamUpsamplingClearsFreeSpaceBetweenDistantBeams) {
-  // One scan of 1 degree beams: beyond ~4 m neighbouring rays are more than a 0.07 m cell apart, and MRPT
-  // places them a fraction of a beam off, so the cells straight ahead stay unknown without upsampling.
-  auto unknown_ahead = [](int upsampling) {
+  // One scan of 1 degree beams at a 6 m arc: beyond ~4 m neighbouring rays are more than a 0.07 m cell apart,
+  // so cells on the bearing half-way between two beams stay unknown unless the scan is upsampled.
+  auto unknown_between_beams = [](int upsampling) {
     nifti_slam::RbpfOptions options;
     options.particles = 1;
     options.beam_upsampling = upsampling;
@@ -188,16 +205,55 @@ TEST(RbpfSlam, BeamUpsamplingClearsFreeSpaceBetweenDistantBeams) {
     scan.ranges.assign(181, 6.0f);
     slam.addScan({0, 0, 0}, scan, 0.0);
     const auto grid = slam.map();
+    const double bearing = 20.5 * M_PI / 180.0;
     int unknown = 0;
-    for (double x = 0.5; x < 5.7; x += grid.resolution) {
-      const int cx = static_cast<int>((x - grid.origin_x) / grid.resolution);
-      const int cy = static_cast<int>((0.01 - grid.origin_y) / grid.resolution);
+    for (double r = 0.5; r < 5.7; r += grid.resolution) {
+      const int cx = static_cast<int>((r * std::cos(bearing) - grid.origin_x) / grid.resolution);
+      const int cy = static_cast<int>((r * std::sin(bearing) - grid.origin_y) / grid.resolution);
       unknown += grid.data[cy * grid.width + cx] < 0;
     }
     return unknown;
   };
-  EXPECT_GT(unknown_ahead(1), 5);
-  EXPECT_EQ(unknown_ahead(8), 0);
+  EXPECT_GT(unknown_between_beams(1), 5);
+  EXPECT_EQ(unknown_between_beams(8), 0);
+}
+
+// MRPT 2.5's grid insertion spaces beams by aperture / N, its matcher by aperture / (N - 1); the core inserts
+// with the matcher's (the true) angles, so every beam ends in an occupied cell at its true end point.
+TEST(RbpfSlam, InsertsBeamsAtTheirTrueAngles) {
+  // Isolated returns 8 m away on every 10th 1-degree beam: MRPT's own spacing puts beam i i/181 degrees
+  // early, up to 0.14 m (2 cells) at this range.
+  nifti_slam::LaserScan scan;
+  scan.angle_min = -M_PI / 2;
+  scan.angle_increment = M_PI / 180.0;
+  scan.range_max = 30.0;
+  scan.ranges.assign(181, std::numeric_limits<float>::infinity());
+  for (size_t i = 0; i < scan.ranges.size(); i += 10) scan.ranges[i] = 8.0f;
+  auto fraction_on_target = [&scan](bool exact) {
+    nifti_slam::RbpfOptions options;
+    options.particles = 1;
+    options.exact_insertion_angles = exact;
+    nifti_slam::RbpfSlam slam(options);
+    slam.addScan({0, 0, 0}, scan, 0.0);
+    const auto grid = slam.map();
+    int returns = 0, hit = 0;
+    for (size_t i = 0; i < scan.ranges.size(); ++i) {
+      if (!std::isfinite(scan.ranges[i])) continue;
+      ++returns;
+      const double a = scan.angle_min + i * scan.angle_increment;
+      const int cx = static_cast<int>(std::floor((scan.ranges[i] * std::cos(a) - grid.origin_x) / grid.resolution));
+      const int cy = static_cast<int>(std::floor((scan.ranges[i] * std::sin(a) - grid.origin_y) / grid.resolution));
+      bool occupied = false;  // within one cell, for the rounding of MRPT's float ray ends
+      for (int dy = -1; dy <= 1; ++dy) {
+        for (int dx = -1; dx <= 1; ++dx) occupied |= grid.data[(cy + dy) * grid.width + cx + dx] > 55;
+      }
+      hit += occupied;
+    }
+    return static_cast<double>(hit) / returns;
+  };
+  const double exact = fraction_on_target(true), mrpt = fraction_on_target(false);
+  EXPECT_EQ(exact, 1.0);
+  EXPECT_LT(mrpt, 0.8);  // 0.74
 }
 
 TEST(RbpfOptions, ValidatesAndSetsByName) {
@@ -209,6 +265,8 @@ TEST(RbpfOptions, ValidatesAndSetsByName) {
   EXPECT_NE(nifti_slam::setOption(options, "no_such_option", 1), "");
   EXPECT_NE(nifti_slam::setOption(options, "resolution", NAN), "");
   EXPECT_NE(nifti_slam::setOption(options, "beam_upsampling", 0), "");
+  EXPECT_EQ(nifti_slam::setOption(options, "exact_insertion_angles", 0), "");
+  EXPECT_FALSE(options.exact_insertion_angles);
   EXPECT_NE(nifti_slam::setOption(options, "odometry_jump_limit", -1), "");
   options.resolution = -1;
   EXPECT_NE(options.validate().find("resolution"), std::string::npos);
@@ -224,6 +282,23 @@ TEST(PoseAlgebra, PoseAtMovesTheAnchorByOdometry) {
   const Pose2D q = nifti_slam::compose(nifti_slam::inverse({1, 2, 0.3}), {1, 2, 0.3});
   EXPECT_NEAR(q.x, 0.0, 1e-12);
   EXPECT_NEAR(q.yaw, 0.0, 1e-12);
+}
+
+TEST(PoseAlgebra, SmoothedPoseAtSpreadsTheNextCorrection) {
+  // Odometry says 1 m between the updates, the filter 1.2 m: half-way the correction is half applied.
+  std::vector<nifti_slam::RbpfSlam::PathPoint> path = {{1.0, {0, 0, 0}, {0, 0, 0}}, {2.0, {1, 0, 0}, {1.2, 0, 0.1}}};
+  const Pose2D mid = nifti_slam::RbpfSlam::smoothedPoseAt(path, 1.5, {0.5, 0, 0});
+  const Pose2D from_b = nifti_slam::compose({1.2, 0, 0.1}, {-0.5, 0, 0});
+  EXPECT_NEAR(mid.x, 0.5 * (0.5 + from_b.x), 1e-9);
+  EXPECT_NEAR(mid.y, 0.5 * from_b.y, 1e-9);
+  EXPECT_NEAR(mid.yaw, 0.05, 1e-9);
+  // At an update it is that update's pose; outside the path it is poseAt.
+  const Pose2D at_b = nifti_slam::RbpfSlam::smoothedPoseAt(path, 2.0, {1, 0, 0});
+  EXPECT_NEAR(at_b.x, 1.2, 1e-9);
+  const Pose2D later = nifti_slam::RbpfSlam::smoothedPoseAt(path, 3.0, {2, 0, 0});
+  const Pose2D expected = nifti_slam::RbpfSlam::poseAt(path, 3.0, {2, 0, 0});
+  EXPECT_NEAR(later.x, expected.x, 1e-12);
+  EXPECT_NEAR(later.yaw, expected.yaw, 1e-12);
 }
 
 int main(int argc, char** argv) {
