@@ -364,18 +364,28 @@ class CarDetector:
         if (hog["window"], hog["block"], hog["stride"], hog["cell"], hog["bins"]) != (WINDOW, BLOCK, STRIDE,
                                                                                      CELL, BINS):
             raise ValueError("%s: HOG parameters %s differ from this code's" % (path, hog))
+        if abs(float(params.get("window_margin", 1.3)) - rd.WINDOW_MARGIN) > 1e-6:
+            raise ValueError("%s: trained for windows of %.2f x the rear height, this code uses %.2f (retrain)"
+                             % (path, params.get("window_margin", 1.3), rd.WINDOW_MARGIN))
         return cls(weights, params["bias"], params["platt"], params["threshold"], params["mode"],
                    params["min_side"], params["max_side"], params["scale_step"], params["band"],
                    params["nms_iou"], params["elevation_range"], params["metadata"])
 
 
 def train(seed=0, scenes=400, val_scenes=80, rounds=2, mine_limit=3000, mode="gray", c=0.05,
-          augment=True, log=print):
+          augment=True, domain=0.0, outdoor_negatives=0, val_degrade=0.0, car_variety=True,
+          positive_max_angle=rd.REAR_MAX_ANGLE, warp=0.12, log=print):
     """Train, mine hard negatives, calibrate and pick the threshold, all from renders (augment: False,
-    True or "strong", see render_dataset.generate). Returns (detector, report dict)."""
+    True or "strong"; domain, outdoor_negatives: road-camera look-alike crops and procedural road-side
+    negatives; val_degrade: the fraction of held-out panoramas degraded like video before calibration and
+    threshold choice; car_variety, positive_max_angle (rad), warp: more varied car proportions, oblique
+    rears and squeezed/stretched views among the training positives; see render_dataset.generate).
+    Returns (detector, report dict)."""
     t0 = time.time()
-    data = rd.generate(seed, scenes, augment_crops=augment)
-    val = rd.generate(seed + 1000003, val_scenes, augment_crops=False)
+    data = rd.generate(seed, scenes, augment_crops=augment, domain=domain, outdoor_negatives_per_scene=outdoor_negatives,
+                       car_variety=car_variety, positive_max_angle=positive_max_angle, warp=warp)
+    val = rd.generate(seed + 1000003, val_scenes, augment_crops=False, domain=domain,
+                      outdoor_negatives_per_scene=outdoor_negatives, degrade_frames=val_degrade)
     det = CarDetector(mode=mode)
     pos, neg = data.positives, data.negatives
     log("training set: %d positive, %d negative crops from %d scenes" % (len(pos), len(neg), scenes))
@@ -393,7 +403,9 @@ def train(seed=0, scenes=400, val_scenes=80, rounds=2, mine_limit=3000, mode="gr
     det.threshold = best_threshold(labelled, truths)
     p, r, f1 = prf(labelled, truths, det.threshold)
     report = {"seed": seed, "scenes": scenes, "val_scenes": val_scenes, "rounds": rounds, "mode": mode, "c": c,
-              "augment": augment, "positives": int(len(pos)), "negatives": int(len(neg)),
+              "augment": augment, "domain": domain, "outdoor_negatives": outdoor_negatives,
+              "val_degrade": val_degrade, "car_variety": car_variety,
+              "positive_max_angle_deg": round(math.degrees(positive_max_angle), 2), "warp": warp, "positives": int(len(pos)), "negatives": int(len(neg)),
               "mined": int(mined_total), "val_cars": truths, "val_precision": round(p, 4),
               "val_recall": round(r, 4), "val_f1": round(f1, 4), "threshold": round(det.threshold, 4)}
     det.metadata = report

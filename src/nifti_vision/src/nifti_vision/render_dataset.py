@@ -7,7 +7,14 @@ the face tells how much of it is visible. Rears seen within 45 deg of head-on, 2
 visible are positives; other visible rears are "ignore" (neither a hit nor a false alarm). Everything is
 deterministic from the seed.
 
-A detector window is square, centred on the rear box, side = WINDOW_MARGIN * box height.
+A detector window is square, centred on the rear box, side = WINDOW_MARGIN * box height (1.15: the car fills
+the window's width and most of its height, the framing of real road-camera car crops such as GTI's; 1.3 left
+a border of floor and wall that real crops do not have).
+
+Domain randomisation towards real road cameras (generate): cars of more varied proportions, oblique rears
+(up to 60 deg) and squeezed/stretched views as extra positives; optionally composites on procedural
+road-side backgrounds, video degradation and procedural road-side negatives (these did not help on real
+crops, see the README).
 """
 import math
 from dataclasses import dataclass, field
@@ -21,7 +28,7 @@ from nifti_sim.camera_model import EquirectangularCamera
 from nifti_sim.world import COLORS, OBJECT_DIMENSIONS, load_world, shipped_worlds
 
 WINDOW = 64  # crop size, pixels
-WINDOW_MARGIN = 1.3  # window side / rear box height
+WINDOW_MARGIN = 1.15  # window side / rear box height: the car fills the window, as in real road crops
 BOX_ASPECT = 1.2  # typical rear box width / height (a head-on rear)
 REAR_MAX_ANGLE = math.radians(45.0)
 IGNORE_MAX_ANGLE = math.radians(70.0)
@@ -107,14 +114,16 @@ class Frame:
 
 
 # --- geometry -----------------------------------------------------------------------------------------
-def box_window(box, margin=WINDOW_MARGIN):
+def box_window(box, margin=None):
     """(centre x, centre y, side) of the square detector window around a rear box."""
+    margin = WINDOW_MARGIN if margin is None else margin
     x, y, w, h = box
     return x + 0.5 * w, y + 0.5 * h, margin * h
 
 
-def window_box(cx, cy, side, margin=WINDOW_MARGIN, aspect=BOX_ASPECT):
+def window_box(cx, cy, side, margin=None, aspect=BOX_ASPECT):
     """The rear box a window stands for (inverse of box_window for a head-on rear)."""
+    margin = WINDOW_MARGIN if margin is None else margin
     h = side / margin
     w = aspect * h
     return cx - 0.5 * w, cy - 0.5 * h, w, h
@@ -216,16 +225,23 @@ def ground_truth(scene, camera_model, kernel=None):
     return rears, others
 
 
-def render(scene, camera_model):
-    """(image, rears, others) of one scene."""
-    kernel = scene.kernel()
+def render_image(scene, camera_model, kernel=None):
+    """The panorama (height x width x 3 uint8 RGB) of one scene."""
+    kernel = kernel or scene.kernel()
     image = kernel.render_panorama(scene.camera[0], scene.camera[1], scene.camera[2],
                                    camera_model.column_azimuths(), camera_model.row_elevations(),
                                    camera_height=scene.camera_height, wall_height=scene.wall_height,
                                    light_gain=scene.light_gain, pixel_noise=scene.pixel_noise,
                                    frame_seed=scene.frame_seed)
+    return np.ascontiguousarray(image)
+
+
+def render(scene, camera_model):
+    """(image, rears, others) of one scene."""
+    kernel = scene.kernel()
+    image = render_image(scene, camera_model, kernel)
     rears, others = ground_truth(scene, camera_model, kernel)
-    return Frame(np.ascontiguousarray(image), rears, others)
+    return Frame(image, rears, others)
 
 
 # --- random scenes ------------------------------------------------------------------------------------
@@ -319,8 +335,9 @@ def _footprint(obj, margin, step=0.1):
     return _local_to_world(obj, gx.ravel(), gy.ravel(), 0.0)
 
 
-def _place(rng, scene, occupancy, obj_class, distance_range, rear_bias):
-    """Add one object at a random free place; False when 40 tries found none."""
+def _place(rng, scene, occupancy, obj_class, distance_range, rear_bias, car_variety=False):
+    """Add one object at a random free place; False when 40 tries found none. car_variety: cars vary
+    more in width and height (hatchbacks to vans: the body profile scales with the height)."""
     base = OBJECT_DIMENSIONS[obj_class]
     cx, cy = scene.camera[:2]
     for _ in range(40):
@@ -330,7 +347,12 @@ def _place(rng, scene, occupancy, obj_class, distance_range, rear_bias):
             yaw = bearing + rng.normal(0.0, math.radians(35.0))  # heading away: rear towards the camera
         else:
             yaw = rng.uniform(-math.pi, math.pi)
-        size = base * rng.uniform(0.92, 1.08, 3) if obj_class == "car" else np.array(base)
+        if obj_class != "car":
+            size = np.array(base)
+        elif car_variety:
+            size = base * np.array([rng.uniform(0.9, 1.1), rng.uniform(0.85, 1.12), rng.uniform(0.85, 1.2)])
+        else:
+            size = base * rng.uniform(0.92, 1.08, 3)
         obj = SceneObject(obj_class, x, y, yaw, *map(float, size), _random_color(rng), int(rng.integers(1 << 31)))
         # The camera must stay well outside the box.
         lx = math.cos(yaw) * (cx - x) + math.sin(yaw) * (cy - y)
@@ -344,8 +366,9 @@ def _place(rng, scene, occupancy, obj_class, distance_range, rear_bias):
     return False
 
 
-def random_scene(rng, kind=None):
-    """A random room, tunnel or shipped map with cars and containers around a jittered camera."""
+def random_scene(rng, kind=None, car_variety=False):
+    """A random room, tunnel or shipped map with cars and containers around a jittered camera
+    (car_variety: see _place)."""
     kind = kind or rng.choice(["room", "room", "tunnel", "tunnel", "shipped"])
     keep = []
     if kind == "shipped":
@@ -377,7 +400,7 @@ def random_scene(rng, kind=None):
     scene.camera = (origin[0] + co * gx - so * gy, origin[1] + so * gx + co * gy, rng.uniform(-math.pi, math.pi))
     scene.objects = keep
     for _ in range(rng.integers(2, 8)):
-        _place(rng, scene, occupancy, "car", (3.0, 17.0), rear_bias=0.6)
+        _place(rng, scene, occupancy, "car", (3.0, 17.0), rear_bias=0.6, car_variety=car_variety)
     for _ in range(rng.integers(0, 3)):
         _place(rng, scene, occupancy, "container", (4.0, 20.0), rear_bias=0.0)
     return scene
@@ -400,16 +423,18 @@ def scene_with_car(distance, bearing=0.0, yaw_offset=0.0, color="red", camera_he
 
 
 # --- crops --------------------------------------------------------------------------------------------
-def crop_window(image, cx, cy, side, size=WINDOW):
+def crop_window(image, cx, cy, side, size=WINDOW, aspect=1.0):
     """size x size crop of the square window (centre, side) in pixels; wraps around horizontally (the
-    panorama's seam) and repeats the border rows above and below the image."""
+    panorama's seam) and repeats the border rows above and below the image. aspect != 1 cuts a
+    side * aspect wide, side / aspect high rectangle instead (a squeezed or stretched view)."""
     h, w = image.shape[:2]
-    n = max(1, int(round(side)))
-    x0, y0 = int(round(cx - 0.5 * side)), int(round(cy - 0.5 * side))
+    n = max(1, int(round(side * aspect)))
+    m = max(1, int(round(side / aspect)))
+    x0, y0 = int(round(cx - 0.5 * n)), int(round(cy - 0.5 * m))
     cols = np.mod(np.arange(x0, x0 + n), w)
-    rows = np.clip(np.arange(y0, y0 + n), 0, h - 1)
+    rows = np.clip(np.arange(y0, y0 + m), 0, h - 1)
     patch = image[rows[:, None], cols[None, :]]
-    interpolation = cv2.INTER_AREA if n > size else cv2.INTER_LINEAR
+    interpolation = cv2.INTER_AREA if max(n, m) > size else cv2.INTER_LINEAR
     return cv2.resize(patch, (size, size), interpolation=interpolation)
 
 
@@ -458,6 +483,178 @@ def clutter(crop, rng):
     return img
 
 
+# --- domain randomisation: from crisp renders towards a real road camera -------------------------------
+def _smooth_noise(rng, shape, scale):
+    """Low-frequency noise in [-1, 1] of the given (rows, cols) shape, features about `scale` pixels."""
+    rows, cols = shape
+    small = rng.uniform(-1.0, 1.0, (max(2, int(rows / scale) + 2), max(2, int(cols / scale) + 2)))
+    return cv2.resize(small.astype(np.float32), (cols, rows), interpolation=cv2.INTER_CUBIC).clip(-1.0, 1.0)
+
+
+def _grey_tint(rng, level, spread=0.06):
+    return np.clip(level * (1.0 + rng.uniform(-spread, spread, 3)), 0, 255).astype(np.float32)
+
+
+def _line(img, p, q, colour, thickness):
+    cv2.line(img, (int(round(p[0] * 4)), int(round(p[1] * 4))), (int(round(q[0] * 4)), int(round(q[1] * 4))),
+             tuple(float(c) for c in colour), max(1, int(round(thickness))), cv2.LINE_AA, shift=2)
+
+
+def outdoor_patch(rng, size=WINDOW, horizon=None):
+    """A procedural road-side scene (size x size RGB uint8, no car): asphalt with lane markings below a
+    horizon line, and above it sky, trees, a guard rail, a concrete barrier or a wall, with the slants a
+    road camera sees. Backgrounds for rendered cars and outdoor-like negatives; all from `rng`."""
+    s = float(size)
+    img = np.empty((size, size, 3), np.float32)
+    h0 = (horizon if horizon is not None else rng.uniform(-0.1, 0.9)) * s
+    slope = math.tan(rng.uniform(-0.5, 0.5)) if rng.random() < 0.6 else math.tan(rng.uniform(-0.12, 0.12))
+    ys, xs = np.mgrid[0:size, 0:size].astype(np.float32)
+    edge = h0 + slope * (xs - 0.5 * s)  # the ground line
+    ground = ys >= edge
+    # Above: sky, vegetation or a wall (a band of it may be cut by the sky).
+    kind = rng.choice(["sky", "trees", "trees", "wall"])
+    if kind == "sky":
+        top = _grey_tint(rng, rng.uniform(150, 250), 0.1) * (1.0 + 0.15 * (ys / s - 0.5))[..., None]
+    elif kind == "trees":
+        tex = 0.6 * _smooth_noise(rng, (size, size), rng.uniform(2, 6)) + 0.4 * _smooth_noise(rng, (size, size), 12)
+        base = np.array([rng.uniform(30, 110), rng.uniform(45, 130), rng.uniform(25, 90)], np.float32)
+        top = base[None, None, :] * (1.0 + 0.45 * tex[..., None])
+        if rng.random() < 0.5:  # sky above the tree line
+            line = h0 - rng.uniform(0.1, 0.6) * s + 6.0 * _smooth_noise(rng, (1, size), 8)[0]
+            sky = ys < line[None, :]
+            top[sky] = _grey_tint(rng, rng.uniform(150, 245), 0.1)
+    else:
+        top = _grey_tint(rng, rng.uniform(70, 200)) * (1.0 + 0.1 * _smooth_noise(rng, (size, size), 10))[..., None]
+    img[:] = top
+    # Below: asphalt, darker or lighter, with fine grain and a distance gradient.
+    asphalt = _grey_tint(rng, rng.uniform(55, 165), 0.05)
+    grain = 0.05 * rng.standard_normal((size, size)).astype(np.float32) + 0.08 * _smooth_noise(rng, (size, size), 16)
+    road = asphalt[None, None, :] * (1.0 + grain[..., None])
+    img[ground] = road[ground]
+    # Lane markings: straight lines towards a vanishing point, some dashed.
+    for _ in range(rng.integers(0, 4)):
+        vx = rng.uniform(-1.0, 2.0) * s
+        x1 = rng.uniform(-0.5, 1.5) * s
+        colour = _grey_tint(rng, rng.uniform(170, 250), 0.08) if rng.random() < 0.85 else np.array(
+            [230, 200, 60], np.float32)
+        p, q = (vx, h0 + slope * (vx - 0.5 * s)), (x1, 1.6 * s)
+        mark = np.zeros((size, size), np.float32)
+        _line(mark, p, q, (1.0,), rng.uniform(1.0, 5.0))
+        if rng.random() < 0.4:  # dashes
+            period = rng.uniform(10, 30)
+            mark *= (np.mod(ys, period) < rng.uniform(0.4, 0.7) * period)
+        mark *= ground
+        img = img * (1 - mark[..., None]) + colour[None, None, :] * mark[..., None]
+    # Road furniture along the horizon: guard rail (bright bands, dark posts) or a concrete barrier.
+    furniture = rng.choice(["none", "rail", "rail", "barrier"])
+    if furniture != "none":
+        base = h0 + rng.uniform(-0.05, 0.25) * s
+        rail_slope = slope + math.tan(rng.uniform(-0.35, 0.35))
+        line = base + rail_slope * (xs[0] - 0.5 * s)
+        if furniture == "rail":
+            band = rng.uniform(2.0, 8.0)
+            metal = _grey_tint(rng, rng.uniform(120, 230), 0.05)
+            for k, lo in enumerate((line - 2.5 * band, line - band)):
+                if k == 0 and rng.random() < 0.5:
+                    continue
+                inside = (ys >= lo[None, :]) & (ys < lo[None, :] + band)
+                shade = 1.0 - 0.35 * (ys - lo[None, :]) / band
+                img[inside] = (metal[None, None, :] * shade[..., None])[inside]
+            period = rng.uniform(8, 24)
+            phase = rng.uniform(0, period)
+            posts = (np.mod(xs - phase, period) < rng.uniform(1.0, 3.0)) & (ys >= line[None, :]) & \
+                    (ys < line[None, :] + rng.uniform(3.0, 10.0))
+            img[posts] = _grey_tint(rng, rng.uniform(20, 80))
+        else:
+            height = rng.uniform(6.0, 20.0)
+            inside = (ys >= line[None, :] - height) & (ys < line[None, :])
+            concrete = _grey_tint(rng, rng.uniform(120, 220), 0.04)
+            shade = 1.0 - 0.25 * (ys - line[None, :] + height) / height
+            img[inside] = (concrete[None, None, :] * shade[..., None])[inside]
+    return np.clip(img + 0.5, 0, 255).astype(np.uint8)
+
+
+def object_mask(scene, camera_model, image):
+    """uint8 mask (255 = an object's pixel) of a rendered frame: it differs from the same frame rendered
+    without objects (walls, floor and the per-pixel sensor noise do not depend on the objects)."""
+    empty = Scene(**{**scene.__dict__, "objects": []})
+    background = render_image(empty, camera_model)
+    return np.where(np.any(image != background, axis=2), 255, 0).astype(np.uint8)
+
+
+def composite(crop, mask, background, rng):
+    """The objects of a crop (mask 255) in front of another background, with a soft contact shadow
+    below them."""
+    alpha = cv2.GaussianBlur(mask.astype(np.float32) / 255.0, (0, 0), rng.uniform(0.4, 0.9))[..., None]
+    bg = background.astype(np.float32)
+    rows = np.flatnonzero(mask.max(axis=1) > 0)
+    if len(rows):  # the road darkens under a car
+        bottom = rows[-1]
+        ys = np.arange(WINDOW, dtype=np.float32)[:, None, None]
+        shadow = np.clip(1.0 - (ys - bottom) / rng.uniform(2.0, 6.0), 0.0, 1.0) * (ys >= bottom - 2)
+        bg *= 1.0 - rng.uniform(0.3, 0.7) * shadow
+    out = alpha * crop.astype(np.float32) + (1.0 - alpha) * bg
+    return np.clip(out + 0.5, 0, 255).astype(np.uint8)
+
+
+def camera_degrade(crop, rng):
+    """Make a crisp render look like a crop of road video: soft shading over the body, colour cast, low
+    contrast, gamma, resolution loss (down- and up-sampling), defocus or motion blur, sensor noise and
+    JPEG artefacts, each with a random strength."""
+    img = crop.astype(np.float32) / 255.0
+    n = img.shape[0]
+    if rng.random() < 0.7:  # shading gradient and vignetting
+        ys, xs = np.mgrid[-1:1:n * 1j, -1:1:n * 1j].astype(np.float32)
+        gain = 1.0 + rng.uniform(-0.25, 0.25) * xs + rng.uniform(-0.25, 0.25) * ys
+        gain -= rng.uniform(0.0, 0.3) * (xs ** 2 + ys ** 2) * 0.5
+        gain += 0.15 * _smooth_noise(rng, (n, n), n / 3.0)
+        img *= gain[..., None]
+    img *= (rng.uniform(0.85, 1.15, 3) * rng.uniform(0.6, 1.3))[None, None, :]
+    img = np.clip(img, 0.0, 1.0) ** rng.uniform(0.6, 1.6)
+    mean = img.mean()
+    img = mean + (img - mean) * rng.uniform(0.4, 1.05)
+    if rng.random() < 0.7:  # resolution loss
+        small = int(rng.integers(14, 48))
+        up = cv2.INTER_LINEAR if rng.random() < 0.5 else cv2.INTER_CUBIC
+        img = cv2.resize(cv2.resize(img, (small, small), interpolation=cv2.INTER_AREA), (n, n), interpolation=up)
+    if rng.random() < 0.6:
+        img = cv2.GaussianBlur(img, (0, 0), rng.uniform(0.4, 1.8))
+    if rng.random() < 0.25:  # motion blur, mostly sideways or along the view
+        length = int(rng.integers(3, 8))
+        kernel = np.zeros((length, length), np.float32)
+        kernel[length // 2] = 1.0 / length
+        rot = cv2.getRotationMatrix2D(((length - 1) / 2.0, (length - 1) / 2.0), rng.uniform(-90, 90), 1.0)
+        kernel = cv2.warpAffine(kernel, rot, (length, length))
+        img = cv2.filter2D(img, -1, kernel / max(kernel.sum(), 1e-6))
+    img = img + rng.normal(0.0, rng.uniform(0.0, 0.035), img.shape).astype(np.float32)
+    out = np.clip(img * 255.0 + 0.5, 0, 255).astype(np.uint8)
+    if rng.random() < 0.5:
+        ok, buf = cv2.imencode(".jpg", out, [cv2.IMWRITE_JPEG_QUALITY, int(rng.integers(25, 90))])
+        out = cv2.imdecode(buf, cv2.IMREAD_UNCHANGED)
+    return np.ascontiguousarray(out)
+
+
+def degrade_frame(image, rng):
+    """Camera degradation of a whole panorama (for held-out calibration renders): blur or resolution
+    loss, contrast, gamma, noise and JPEG, with one random strength per frame."""
+    img = image.astype(np.float32) / 255.0
+    h, w = img.shape[:2]
+    img *= (rng.uniform(0.9, 1.1, 3) * rng.uniform(0.7, 1.2))[None, None, :]
+    img = np.clip(img, 0.0, 1.0) ** rng.uniform(0.7, 1.4)
+    mean = img.mean()
+    img = mean + (img - mean) * rng.uniform(0.55, 1.0)
+    if rng.random() < 0.5:
+        f = rng.uniform(0.5, 0.8)
+        small = cv2.resize(img, (int(w * f), int(h * f)), interpolation=cv2.INTER_AREA)
+        img = cv2.resize(small, (w, h), interpolation=cv2.INTER_LINEAR)
+    else:
+        img = cv2.GaussianBlur(img, (0, 0), rng.uniform(0.5, 1.2))
+    img = img + rng.normal(0.0, rng.uniform(0.0, 0.025), img.shape).astype(np.float32)
+    out = np.clip(img * 255.0 + 0.5, 0, 255).astype(np.uint8)
+    ok, buf = cv2.imencode(".jpg", out, [cv2.IMWRITE_JPEG_QUALITY, int(rng.integers(40, 90))])
+    return np.ascontiguousarray(cv2.imdecode(buf, cv2.IMREAD_UNCHANGED))
+
+
 @dataclass
 class Dataset:
     positives: np.ndarray  # (N, 64, 64, 3) uint8 RGB
@@ -483,46 +680,88 @@ def _random_negative(rng, frame, camera_model, min_side, max_side, avoid):
 
 
 def generate(seed, scenes=200, camera_model=None, negatives_per_scene=12, positive_jitter=2,
-             augment_crops=True, min_side=20.0, max_side=160.0):
+             augment_crops=True, min_side=20.0, max_side=160.0, domain=0.0, outdoor_negatives_per_scene=0,
+             degrade_frames=0.0, car_variety=False, positive_max_angle=REAR_MAX_ANGLE, warp=0.0):
     """Render `scenes` random scenes and cut positive and negative crops from them (deterministic).
-    augment_crops: False, True (photometric jitter) or "strong" (also low resolution, blur, stripes)."""
+    augment_crops: False, True (photometric jitter) or "strong" (also low resolution, blur, stripes).
+    domain: the fraction of crops turned into road-camera look-alikes: the rendered objects composited in
+    front of a procedural road-side background (outdoor_patch) and degraded like video (camera_degrade);
+    these skip augment_crops. outdoor_negatives_per_scene: procedural road-side negatives per scene.
+    degrade_frames: the fraction of whole panoramas degraded (degrade_frame) before anything is cut.
+    car_variety: cars of more varied proportions (random_scene). positive_max_angle: rears seen up to this
+    angle (rad; otherwise as a positive: near enough, visible) also give positive crops, though evaluation
+    ignores them beyond REAR_MAX_ANGLE. warp: positive views are also squeezed or stretched by up to
+    exp(+-warp) in aspect and scaled by up to exp(+-warp)."""
+    if augment_crops not in (False, True, "strong"):
+        raise ValueError("augment_crops must be False, True or 'strong', got %r" % (augment_crops,))
+    if not (0.0 <= domain <= 1.0 and 0.0 <= degrade_frames <= 1.0) or outdoor_negatives_per_scene < 0:
+        raise ValueError("domain and degrade_frames must be fractions in [0, 1] and "
+                         "outdoor_negatives_per_scene >= 0")
     rng = np.random.default_rng(seed)
     camera_model = camera_model or EquirectangularCamera()
     pos, neg, frames = [], [], []
+    pos_done, neg_done = [], []  # crops already made road-like (no further jitter)
     width = camera_model.width
+
+    def cut(frame, mask, window, horizons, is_pos, aspect=1.0):
+        # Random draws only where domain > 0: the plain data set stays the same.
+        crop = crop_window(frame.image, *window, aspect=aspect)
+        if domain <= 0.0 or rng.random() >= domain:
+            return crop, False
+        if rng.random() < 0.75:
+            m = crop_window(mask, *window, aspect=aspect) if mask is not None else np.zeros(crop.shape[:2], np.uint8)
+            if is_pos or m.any() or rng.random() < 0.5:
+                horizon = None if horizons is None else rng.uniform(*horizons)
+                crop = composite(crop, m, outdoor_patch(rng, WINDOW, horizon), rng)
+        return camera_degrade(crop, rng), True
+
     for _ in range(scenes):
-        frame = render(random_scene(rng), camera_model)
+        scene = random_scene(rng, car_variety=car_variety)
+        frame = render(scene, camera_model)
+        mask = object_mask(scene, camera_model, frame.image) if domain > 0.0 else None
+        if degrade_frames > 0.0 and rng.random() < degrade_frames:
+            frame = Frame(degrade_frame(frame.image, rng), frame.rears, frame.others)
         frames.append(frame)
         avoid = [r.box for r in frame.rears]
         for rear in frame.rears:
-            if not rear.positive:
+            if not (rear.positive or (rear.angle <= positive_max_angle and rear.visible >= MIN_VISIBLE
+                                      and DISTANCE_RANGE[0] <= rear.distance <= DISTANCE_RANGE[1])):
                 continue
             cx, cy, side = rear.window
-            views = [(cx, cy, side)]
+            views = [(cx, cy, side, 1.0)]
             for _ in range(positive_jitter):
-                views.append((cx + rng.uniform(-0.06, 0.06) * side, cy + rng.uniform(-0.06, 0.06) * side,
-                              side * math.exp(rng.uniform(-0.08, 0.08))))
+                x, y = cx + rng.uniform(-0.06, 0.06) * side, cy + rng.uniform(-0.06, 0.06) * side
+                scale = math.exp(rng.uniform(-0.08, 0.08))
+                if warp:
+                    scale *= math.exp(rng.uniform(-warp, warp))
+                views.append((x, y, side * scale, math.exp(rng.uniform(-warp, warp)) if warp else 1.0))
             for v in views:
-                crop = crop_window(frame.image, *v)
-                pos.append(crop)
-                pos.append(crop[:, ::-1])
+                crop, done = cut(frame, mask, v[:3], (0.35, 0.75), True, aspect=v[3])
+                pos += [crop, crop[:, ::-1]]
+                pos_done += [done, done]
         for box in frame.others:  # car sides and fronts, containers: hard negatives
             x, y, w, h = box
             side = WINDOW_MARGIN * h * rng.uniform(0.5, 1.0)
             for _ in range(2):
                 cx, cy = x + rng.uniform(0.2, 0.8) * w, y + 0.5 * h + rng.uniform(-0.1, 0.1) * h
                 if all(wrap_iou(window_box(cx, cy, side), a, width) < 0.3 for a in avoid):
-                    neg.append(crop_window(frame.image, cx, cy, side))
+                    crop, done = cut(frame, mask, (cx, cy, side), (0.2, 0.8), False)
+                    neg.append(crop)
+                    neg_done.append(done)
         for _ in range(negatives_per_scene):
             window = _random_negative(rng, frame, camera_model, min_side, max_side, avoid)
             if window is not None:
-                neg.append(crop_window(frame.image, *window))
-    if augment_crops not in (False, True, "strong"):
-        raise ValueError("augment_crops must be False, True or 'strong', got %r" % (augment_crops,))
+                crop, done = cut(frame, mask, window, None, False)
+                neg.append(crop)
+                neg_done.append(done)
+        for _ in range(outdoor_negatives_per_scene):
+            crop = outdoor_patch(rng)
+            neg.append(camera_degrade(crop, rng) if rng.random() < 0.8 else crop)
+            neg_done.append(True)
     strong = augment_crops == "strong"
     if augment_crops:
-        pos = [augment(c, rng, strong) if rng.random() < 0.5 else c for c in pos]
-        neg = [augment(c, rng, strong) if rng.random() < 0.5 else c for c in neg]
+        pos = [augment(c, rng, strong) if not d and rng.random() < 0.5 else c for c, d in zip(pos, pos_done)]
+        neg = [augment(c, rng, strong) if not d and rng.random() < 0.5 else c for c, d in zip(neg, neg_done)]
     if strong:
         neg += [clutter(neg[i], rng) for i in rng.integers(0, len(neg), len(neg) // 3)] if neg else []
     shape = (-1, WINDOW, WINDOW, 3)

@@ -94,6 +94,30 @@ def test_dataset_is_deterministic_from_the_seed():
     assert not (a.negatives.shape == c.negatives.shape and np.array_equal(a.negatives, c.negatives))
 
 
+def test_road_camera_domain_randomisation():
+    rng_a, rng_b = np.random.default_rng(4), np.random.default_rng(4)
+    a, b = rd.outdoor_patch(rng_a), rd.outdoor_patch(rng_b)
+    assert a.shape == (64, 64, 3) and a.dtype == np.uint8 and np.array_equal(a, b)
+    assert a.std() > 3.0  # not a flat fill
+    crop = rd.crop_window(rd.render(rd.scene_with_car(6.0), CAM).image, 512.0, 128.0, 60.0)
+    out = rd.camera_degrade(crop, np.random.default_rng(1))
+    assert out.shape == crop.shape and out.dtype == np.uint8 and not np.array_equal(out, crop)
+    # The object mask covers the car's rear and nothing of the empty hall.
+    scene = rd.scene_with_car(6.0)
+    frame = rd.render(scene, CAM)
+    mask = rd.object_mask(scene, CAM, frame.image)
+    x, y, w, h = map(int, frame.rears[0].box)
+    assert mask[y + h // 2, x + w // 2] == 255 and mask[y + h // 2, x + w + 20] == 0
+    assert 0.6 < (mask > 0).sum() / float(w * h) < 1.0
+    # Road-like crops and frames keep the dataset deterministic and its sizes consistent.
+    c, d = (rd.generate(5, scenes=3, domain=0.5, outdoor_negatives_per_scene=4, degrade_frames=0.5)
+            for _ in range(2))
+    assert np.array_equal(c.positives, d.positives) and np.array_equal(c.negatives, d.negatives)
+    assert len(c.positives) > 0 and len(c.negatives) > 12
+    with pytest.raises(ValueError):
+        rd.generate(5, scenes=1, domain=1.5)
+
+
 # --- NMS, IoU -----------------------------------------------------------------------------------------
 def test_nms_keeps_the_best_of_overlapping_boxes():
     dets = [cd.Detection(100, 100, 40, 30, 0.6), cd.Detection(104, 101, 40, 30, 0.9),
@@ -141,7 +165,9 @@ def test_training_on_a_small_rendered_set_separates_fresh_crops(small):
 def test_small_model_finds_a_car_and_round_trips_through_a_file(small, tmp_path):
     det, _ = small
     frame = rd.render(rd.scene_with_car(7.0, bearing=-1.0, color="blue", seed=4), CAM)
-    assert _best_iou(det.detect(frame.image), frame.rears[0].box) >= 0.5
+    best = det.detect(frame.image, threshold=0.05)[0]  # the best window of the panorama is the car
+    assert rd.wrap_iou((best.x, best.y, best.w, best.h), frame.rears[0].box, CAM.width) >= 0.5
+    assert best.score >= 0.5
     det.save(tmp_path / "m.npz")
     again = cd.CarDetector.load(tmp_path / "m.npz")
     assert again.threshold == det.threshold and again.metadata == det.metadata
