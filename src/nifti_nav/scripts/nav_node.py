@@ -14,8 +14,9 @@ laser check of the arc ahead: the simulated robot's 0.35 m plus 5 cm for its uns
 ~max_angular 1.0 rad/s, ~max_linear_accel 0.5 m/s^2, ~max_angular_accel 1.5 rad/s^2, ~lookahead 0.6 m,
 ~goal_tolerance 0.25 m, ~default_timeout 120 s, ~replan_period 2.0 s, ~blocked_horizon 1.0 s (capped at the
 path length left, but never shorter than the stopping distance plus ~control_latency 0.3 s of travel; a block
-within twice the goal tolerance of the goal ends the drive there), ~max_recoveries 2, ~frontier_min_size 5 cells, ~frontier_timeout 90 s, ~node_goal_radius
-2.0 m (GotoNode drives to the free point nearest the node's centroid within this),
+within twice the goal tolerance of the goal ends the drive there), ~max_recoveries 2, ~frontier_min_size 5
+cells, ~frontier_timeout 90 s, ~node_goal_radius 2.0 m (GotoNode drives to the free point nearest the
+node's centroid within this),
 ~footprint_clearing_radius (robot_radius + 0.15 m: unknown cells this close to the robot count as free),
 ~scan_memory 1.5 m (laser points kept in the odom frame for the arc check, the sides the laser does not see,
 until the robot has travelled this far since, a radian of turning counting as 0.5 m: standing still forgets
@@ -301,9 +302,10 @@ class NavNode:
         c, s = math.cos(pose[2]), math.sin(pose[2])
         world = np.stack([pose[0] + c * points[:, 0] - s * points[:, 1],
                           pose[1] + s * points[:, 0] + c * points[:, 1]], axis=1)
-        cells = [costmap.world_to_cell(x, y) for x, y in world]
-        unmapped = [not costmap.contains_cell(r, c) or costmap.clearance[r, c] > 0.15 for r, c in cells]
-        world = world[np.asarray(unmapped, dtype=bool)]
+        rows, cols, inside = costmap.points_to_cells(world)
+        unmapped = ~inside
+        unmapped[inside] = costmap.clearance[rows[inside], cols[inside]] > 0.15
+        world = world[unmapped]
         if len(world):
             rospy.loginfo("nav: %d laser points off the map's obstacles kept for %.0f s", len(world),
                           self.obstacle_memory)

@@ -102,6 +102,14 @@ class Costmap:
         row = int(math.floor((y - self.origin[1]) / self.resolution))
         return row, col
 
+    def points_to_cells(self, points):
+        """(rows, cols, inside) int/bool arrays for world points ((N, 2)); rows and cols may lie outside."""
+        points = np.asarray(points, dtype=float).reshape(-1, 2)
+        cols = np.floor((points[:, 0] - self.origin[0]) / self.resolution).astype(int)
+        rows = np.floor((points[:, 1] - self.origin[1]) / self.resolution).astype(int)
+        inside = (rows >= 0) & (rows < self.grid.shape[0]) & (cols >= 0) & (cols < self.grid.shape[1])
+        return rows, cols, inside
+
     def cell_to_world(self, row, col):
         """World (x, y) of the centre of cell (row, col)."""
         return (self.origin[0] + (col + 0.5) * self.resolution,

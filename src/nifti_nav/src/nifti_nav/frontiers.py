@@ -197,7 +197,5 @@ def frontier_open_fraction(points, costmap, max_pocket_area=0.0):
     if len(points) == 0:
         return 0.0
     grown = binary_dilation(frontier_mask(costmap, max_pocket_area), structure=_EIGHT_CONNECTED)
-    cols = np.floor((points[:, 0] - costmap.origin[0]) / costmap.resolution).astype(int)
-    rows = np.floor((points[:, 1] - costmap.origin[1]) / costmap.resolution).astype(int)
-    inside = (rows >= 0) & (rows < grown.shape[0]) & (cols >= 0) & (cols < grown.shape[1])
+    rows, cols, inside = costmap.points_to_cells(points)
     return float(np.count_nonzero(grown[rows[inside], cols[inside]])) / len(points)

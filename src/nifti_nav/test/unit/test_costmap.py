@@ -69,3 +69,11 @@ def test_bad_params_and_origin_raise(free_grid):
         build_costmap(free_grid(5, 5), 0.1, (0.0, 0.0), CostmapParams(inflation_radius=0.1))
     with pytest.raises(ValueError, match="origin"):
         build_costmap(free_grid(5, 5), 0.1, (0.0, math.nan))
+
+
+def test_points_to_cells_matches_world_to_cell_and_flags_outside_points():
+    costmap = build_costmap(np.zeros((4, 6), dtype=np.int8), 0.5, (-1.0, 2.0))
+    points = [(-0.9, 2.1), (1.9, 3.9), (-1.1, 2.1), (0.0, 4.01)]
+    rows, cols, inside = costmap.points_to_cells(points)
+    assert [(int(r), int(c)) for r, c in zip(rows, cols)] == [costmap.world_to_cell(*p) for p in points]
+    assert inside.tolist() == [True, True, False, False]
