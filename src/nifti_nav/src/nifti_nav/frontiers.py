@@ -186,8 +186,7 @@ def _reachable_cells(costmap, robot_xy):
 def frontier_points(frontier, costmap):
     """World (x, y) centres of a frontier's cells, (N, 2): they outlive the costmap they came from."""
     cells = np.array(frontier.cells, dtype=float).reshape(-1, 2)
-    return np.stack([costmap.origin[0] + (cells[:, 1] + 0.5) * costmap.resolution,
-                     costmap.origin[1] + (cells[:, 0] + 0.5) * costmap.resolution], axis=1)
+    return np.stack(costmap.cell_to_world(cells[:, 0], cells[:, 1]), axis=1)
 
 
 def frontier_open_fraction(points, costmap, max_pocket_area=0.0):
