@@ -109,6 +109,10 @@ class NavNode:
 
         self.lock = threading.Lock()
         self.motion_lock = threading.Lock()
+        # A cancel halts the robot from the action server's thread at once; the running goal's loop sends
+        # nothing more until the next goal starts (it may be busy with a costmap or a plan meanwhile).
+        self.command_lock = threading.Lock()
+        self.halted = False
         self.map_msg = self.scan = None
         self.graphs = {}
         self.last_collision = None
@@ -132,6 +136,7 @@ class NavNode:
             "explore": actionlib.SimpleActionServer("~explore", ExploreAction, self.execute_explore, False),
         }
         for server in self.servers.values():
+            server.register_preempt_callback(self.halt)
             server.start()
         # rviz's "2D Nav Goal" tool: a pose on ~goal becomes a GotoPose goal (replacing the one running).
         self.goal_client = actionlib.SimpleActionClient(rospy.resolve_name("~goto_pose"), GotoPoseAction)
@@ -245,8 +250,16 @@ class NavNode:
 
     def send(self, v, w):
         cmd = Twist()
-        cmd.linear.x, cmd.angular.z = v, w
-        self.cmd_pub.publish(cmd)
+        with self.command_lock:
+            if not self.halted:
+                cmd.linear.x, cmd.angular.z = v, w
+            self.cmd_pub.publish(cmd)
+
+    def halt(self):
+        """Preempt callback: a zero command now, and only zero commands until the next goal is claimed."""
+        with self.command_lock:
+            self.halted = True
+            self.cmd_pub.publish(Twist())
 
     def stop(self):
         self.send(0.0, 0.0)
@@ -502,6 +515,8 @@ class NavNode:
     def claim(self, server, result):
         """Take the motion lock, or abort the goal with a reason when another motion runs."""
         if self.motion_lock.acquire(blocking=False):
+            with self.command_lock:
+                self.halted = False
             return True
         result.reason = "another motion is running"
         server.set_aborted(result, result.reason)
