@@ -6,15 +6,18 @@
                                                        [--frames 10] [--json PATH]
 
 - real: the 150 + 150 real 64 x 64 crops of ../shared/data/cars_rear_dev (GTI rear views of cars on
-  motorways and road-scene negatives), scored with CarDetector.score_crops against the model's own
-  threshold (the model never saw them). Also printed, for insight only: ROC AUC and the best F1 any
+  motorways and road-scene negatives), scored with CarDetector.score_crops against the model's own crop
+  threshold (set from rendered negatives only; the model never saw these crops); real_*_at_detection_threshold:
+  the same against the model's panorama detection threshold. Also printed, for insight only: ROC AUC and the best F1 any
   threshold would give on this set (an oracle; never used to pick the shipped threshold).
 - sim: full 1024 x 256 panoramas of --scenes random scenes rendered from a seed no training run uses;
   ground-truth rear boxes from the renderer, a detection is a hit at IoU >= 0.5 (wrapping at the seam),
   rears seen at 45-70 deg, partly hidden or beyond 15 m are ignored.
 - runtime: detect() on --frames panoramas with OpenCV on one thread; mean and max milliseconds.
-Flat JSON keys: real_precision, real_recall, real_f1, real_auc, sim_precision, sim_recall, sim_f1,
-sim_cars, panorama_ms (wall clock), panorama_ms_max, panorama_cpu_ms, panorama_cpu_ms_max, threshold. real_* are null when ../shared is absent.
+Flat JSON keys: real_precision, real_recall, real_f1, real_auc, real_precision_at_detection_threshold,
+real_recall_at_detection_threshold, real_f1_at_detection_threshold, sim_precision, sim_recall, sim_f1,
+sim_cars, panorama_ms (wall clock), panorama_ms_max, panorama_cpu_ms, panorama_cpu_ms_max, threshold,
+crop_threshold. real_* are null when ../shared is absent.
 """
 import argparse
 import json
@@ -53,10 +56,13 @@ def real_scores(det):
     pos, neg = load_crops(DATA / "pos"), load_crops(DATA / "neg")
     sp, sn = det.score_crops(pos), det.score_crops(neg)
     labelled = [(float(s), 1) for s in sp] + [(float(s), 0) for s in sn]
-    p, r, f1 = cd.prf(labelled, len(pos), det.threshold)
+    p, r, f1 = cd.prf(labelled, len(pos), det.crop_threshold)
+    pd, rdt, fd = cd.prf(labelled, len(pos), det.threshold)
     oracle = max(cd.prf(labelled, len(pos), t)[2] for t, _ in labelled)
     return {"real_precision": p, "real_recall": r, "real_f1": f1, "real_auc": auc(sp, sn),
-            "real_oracle_f1": oracle, "real_pos": len(pos), "real_neg": len(neg)}
+            "real_precision_at_detection_threshold": pd, "real_recall_at_detection_threshold": rdt,
+            "real_f1_at_detection_threshold": fd, "real_oracle_f1": oracle, "real_pos": len(pos),
+            "real_neg": len(neg)}
 
 
 def main(argv=None):
@@ -69,16 +75,21 @@ def main(argv=None):
     args = ap.parse_args(argv)
     cv2.setNumThreads(1)
     det = cd.CarDetector.load(args.model)
-    out = {"threshold": det.threshold}
-    print("model %s (mode %s, threshold %.3f)" % (args.model, det.mode, det.threshold))
+    out = {"threshold": det.threshold, "crop_threshold": det.crop_threshold}
+    print("model %s (mode %s, detection threshold %.3f, crop threshold %.3f)"
+          % (args.model, det.mode, det.threshold, det.crop_threshold))
 
     if DATA.is_dir():
         out.update(real_scores(det))
-        print("real crops (%d pos, %d neg): precision %.3f recall %.3f F1 %.3f | AUC %.3f, oracle-threshold F1 %.3f"
+        print("real crops (%d pos, %d neg) at the crop threshold: precision %.3f recall %.3f F1 %.3f | "
+              "at the detection threshold: precision %.3f recall %.3f F1 %.3f | AUC %.3f, oracle-threshold F1 %.3f"
               % (out["real_pos"], out["real_neg"], out["real_precision"], out["real_recall"], out["real_f1"],
-                 out["real_auc"], out["real_oracle_f1"]))
+                 out["real_precision_at_detection_threshold"], out["real_recall_at_detection_threshold"],
+                 out["real_f1_at_detection_threshold"], out["real_auc"], out["real_oracle_f1"]))
     else:
-        out.update(real_precision=None, real_recall=None, real_f1=None, real_auc=None)
+        out.update(real_precision=None, real_recall=None, real_f1=None, real_auc=None,
+                   real_precision_at_detection_threshold=None, real_recall_at_detection_threshold=None,
+                   real_f1_at_detection_threshold=None)
         print("real crops: skipped, %s is absent" % DATA)
 
     data = rd.generate(args.seed, args.scenes, augment_crops=False)

@@ -100,6 +100,61 @@ TEST(WorldModel, PanoramaShowsTheCarAheadInItsColour) {
   EXPECT_LT(std::abs(int(back[0]) - int(back[2])), 25);
 }
 
+namespace {
+
+// A 96 x 96 view of the car's rear 6 m ahead (about 35 deg across), no sensor noise.
+std::vector<std::uint8_t> rearView(std::uint32_t seed, int* width, int* height) {
+  WorldModel w = room();
+  ObjectBox box = car(10.15, 5.0, 0.0);  // rear face at x = 8.0
+  box.texture_seed = seed;
+  w.addObject(box);
+  *width = 96;
+  *height = 96;
+  std::vector<double> az(*width), el(*height);
+  for (int c = 0; c < *width; ++c) az[c] = 0.3 - 0.6 * (c + 0.5) / *width;
+  for (int r = 0; r < *height; ++r) el[r] = 0.3 - 0.6 * (r + 0.5) / *height;
+  nifti_sim::PanoramaSettings s;
+  s.pixel_noise = 0.0;
+  return w.renderPanorama(2.0, 5.0, 0.0, az, el, s);
+}
+
+}  // namespace
+
+TEST(WorldModel, CarLookIsFixedByItsSeedAndVariesAcrossSeeds) {
+  int width, height;
+  const auto a = rearView(1, &width, &height);
+  EXPECT_EQ(a, rearView(1, &width, &height));  // deterministic
+  // Different seeds draw different styles: many seeds give many distinct images, and the outline (which
+  // pixels show the car rather than the wall behind it) differs between some of them.
+  int differing = 0;
+  for (std::uint32_t seed = 2; seed < 12; ++seed) {
+    const auto b = rearView(seed, &width, &height);
+    int changed = 0;
+    for (size_t i = 0; i < a.size(); ++i) changed += std::abs(int(a[i]) - int(b[i])) > 20;
+    differing += changed > 0.02 * a.size();  // the car covers about a fifth of the view
+  }
+  EXPECT_GE(differing, 8);
+}
+
+TEST(WorldModel, FloorIsDarkBesideACarOnly) {
+  WorldModel with_car = room(), empty = room();
+  with_car.addObject(car(10.0, 5.0, 0.0));  // footprint x 7.85..12.15, y 4.1..5.9
+  // Rays along +x that pass the car's left side; the floor is seen 8 m ahead, at x = 10.
+  const std::vector<double> az = {0.0}, el = {-std::atan(0.8 / 8.0)};
+  nifti_sim::PanoramaSettings s;
+  s.pixel_noise = 0.0;
+  for (double gap : {0.1, 0.8}) {
+    const double y = 5.9 + gap;
+    const auto shaded = with_car.renderPanorama(2.0, y, 0.0, az, el, s);
+    const auto plain = empty.renderPanorama(2.0, y, 0.0, az, el, s);
+    if (gap < 0.3) {
+      EXPECT_LT(shaded[0] + 10, plain[0]) << "gap " << gap;  // in the car's contact shadow
+    } else {
+      EXPECT_EQ(shaded, plain) << "gap " << gap;  // too far away to be shaded
+    }
+  }
+}
+
 int main(int argc, char** argv) {
   testing::InitGoogleTest(&argc, argv);
   return RUN_ALL_TESTS();

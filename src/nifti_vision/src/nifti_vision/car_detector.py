@@ -138,10 +138,24 @@ def best_threshold(labelled, truths, floor=0.05):
     return best
 
 
+def negative_threshold(margins, fpr):
+    """SVM margin above which a fraction `fpr` of negative crops lies (midway between the two margins
+    around that rank): a threshold set by negatives alone, with no look at how positives score."""
+    m = np.sort(np.asarray(margins, float))[::-1]
+    if not len(m):
+        raise ValueError("need negative margins to set a threshold")
+    if not 0.0 <= fpr < 1.0:
+        raise ValueError("fpr must be in [0, 1), got %r" % fpr)
+    k = int(math.floor(fpr * len(m)))  # negatives allowed above the threshold
+    if k == 0:
+        return float(m[0]) + 1e-3
+    return 0.5 * float(m[k - 1] + m[k])
+
+
 class CarDetector:
     def __init__(self, weights=None, bias=0.0, platt=(1.0, 0.0), threshold=0.5, mode="gray",
                  min_side=20.0, max_side=160.0, scale_step=1.15, band=0.3, nms_iou=0.3,
-                 elevation_range=(-math.pi / 4, math.pi / 4), metadata=None):
+                 elevation_range=(-math.pi / 4, math.pi / 4), metadata=None, crop_threshold=None):
         if mode not in PREPROCESS:
             raise ValueError("preprocess mode must be one of %s, got %r" % (", ".join(PREPROCESS), mode))
         if not (0 < min_side <= max_side) or scale_step <= 1.0:
@@ -152,7 +166,9 @@ class CarDetector:
             raise ValueError("weights must have %d values, got shape %s" % (FEATURES, self.weights.shape))
         self.bias = float(bias)
         self.platt = (float(platt[0]), float(platt[1]))
-        self.threshold = float(threshold)
+        self.threshold = float(threshold)  # detections in panoramas
+        # Decisions on single crops (score_crops), a balanced car / not-car question; None: as detections.
+        self.crop_threshold = self.threshold if crop_threshold is None else float(crop_threshold)
         self.mode = mode
         self.min_side, self.max_side, self.scale_step = float(min_side), float(max_side), float(scale_step)
         self.band = float(band)
@@ -177,7 +193,7 @@ class CarDetector:
         return 1.0 / (1.0 + np.exp(-(a * np.asarray(margin, float) + b)))
 
     def score_crops(self, crops):
-        """Car probability in [0, 1] of each 64 x 64 crop; compare with self.threshold."""
+        """Car probability in [0, 1] of each 64 x 64 crop; compare with self.crop_threshold."""
         return self.probability(self.margins(crops))
 
     @staticmethod
@@ -332,8 +348,8 @@ class CarDetector:
     # --- files ----------------------------------------------------------------------------------------
     def to_dict(self):
         return {"format": FORMAT_VERSION, "bias": self.bias, "platt": list(self.platt),
-                "threshold": self.threshold, "mode": self.mode, "min_side": self.min_side,
-                "max_side": self.max_side, "scale_step": self.scale_step, "band": self.band,
+                "threshold": self.threshold, "crop_threshold": self.crop_threshold, "mode": self.mode,
+                "min_side": self.min_side, "max_side": self.max_side, "scale_step": self.scale_step, "band": self.band,
                 "nms_iou": self.nms_iou, "elevation_range": list(self.elevation_range),
                 "hog": {"window": WINDOW, "block": BLOCK, "stride": STRIDE, "cell": CELL, "bins": BINS},
                 "window_margin": rd.WINDOW_MARGIN, "box_aspect": rd.BOX_ASPECT, "metadata": self.metadata}
@@ -369,21 +385,29 @@ class CarDetector:
                              % (path, params.get("window_margin", 1.3), rd.WINDOW_MARGIN))
         return cls(weights, params["bias"], params["platt"], params["threshold"], params["mode"],
                    params["min_side"], params["max_side"], params["scale_step"], params["band"],
-                   params["nms_iou"], params["elevation_range"], params["metadata"])
+                   params["nms_iou"], params["elevation_range"], params["metadata"], params.get("crop_threshold"))
 
 
 def train(seed=0, scenes=400, val_scenes=80, rounds=2, mine_limit=3000, mode="gray", c=0.05,
           augment=True, domain=0.0, outdoor_negatives=0, val_degrade=0.0, car_variety=True,
-          positive_max_angle=rd.REAR_MAX_ANGLE, warp=0.12, log=print):
+          positive_max_angle=rd.REAR_MAX_ANGLE, warp=0.12, crop_fpr=0.01, whole_views=1,
+          log=print):
     """Train, mine hard negatives, calibrate and pick the threshold, all from renders (augment: False,
     True or "strong"; domain, outdoor_negatives: road-camera look-alike crops and procedural road-side
     negatives; val_degrade: the fraction of held-out panoramas degraded like video before calibration and
     threshold choice; car_variety, positive_max_angle (rad), warp: more varied car proportions, oblique
     rears and squeezed/stretched views among the training positives; see render_dataset.generate).
-    Returns (detector, report dict)."""
+    The panorama threshold gives the best F1 on held-out panoramas; the crop threshold (score_crops
+    decisions) is the score that a fraction crop_fpr of held-out negative crops exceeds, set from negatives
+    alone (how rendered cars score plays no part, so it does not inherit their render look). whole_views:
+    views per rear of the whole car with a small border, squeezed into the square (render_dataset.generate).
+    Returns (detector, report)."""
+    if not 0.0 <= crop_fpr < 1.0:
+        raise ValueError("crop_fpr must be in [0, 1), got %r" % (crop_fpr,))
     t0 = time.time()
     data = rd.generate(seed, scenes, augment_crops=augment, domain=domain, outdoor_negatives_per_scene=outdoor_negatives,
-                       car_variety=car_variety, positive_max_angle=positive_max_angle, warp=warp)
+                       car_variety=car_variety, positive_max_angle=positive_max_angle, warp=warp,
+                       whole_views=whole_views)
     val = rd.generate(seed + 1000003, val_scenes, augment_crops=False, domain=domain,
                       outdoor_negatives_per_scene=outdoor_negatives, degrade_frames=val_degrade)
     det = CarDetector(mode=mode)
@@ -401,15 +425,21 @@ def train(seed=0, scenes=400, val_scenes=80, rounds=2, mine_limit=3000, mode="gr
         det.fit(pos, neg, c=c, seed=seed)
     labelled, truths = det.calibrate(val.frames, val.positives, val.negatives)
     det.threshold = best_threshold(labelled, truths)
+    det.crop_threshold = float(det.probability(negative_threshold(det.margins(val.negatives), crop_fpr)))
+    crop_recall = float(np.mean(det.score_crops(val.positives) >= det.crop_threshold))
     p, r, f1 = prf(labelled, truths, det.threshold)
     report = {"seed": seed, "scenes": scenes, "val_scenes": val_scenes, "rounds": rounds, "mode": mode, "c": c,
-              "augment": augment, "domain": domain, "outdoor_negatives": outdoor_negatives,
+              "whole_views": whole_views, "augment": augment, "domain": domain, "outdoor_negatives": outdoor_negatives,
               "val_degrade": val_degrade, "car_variety": car_variety,
-              "positive_max_angle_deg": round(math.degrees(positive_max_angle), 2), "warp": warp, "positives": int(len(pos)), "negatives": int(len(neg)),
+              "positive_max_angle_deg": round(math.degrees(positive_max_angle), 2), "warp": warp,
+              "crop_fpr": crop_fpr, "crop_threshold": round(det.crop_threshold, 4),
+              "val_crop_recall": round(crop_recall, 4), "positives": int(len(pos)), "negatives": int(len(neg)),
               "mined": int(mined_total), "val_cars": truths, "val_precision": round(p, 4),
               "val_recall": round(r, 4), "val_f1": round(f1, 4), "threshold": round(det.threshold, 4)}
     det.metadata = report
     log("validation renders (%d scenes, %d cars): precision %.3f recall %.3f F1 %.3f at threshold %.3f"
         % (val_scenes, truths, p, r, f1, det.threshold))
+    log("crop threshold %.3f: %.1f%% of held-out negative crops above it, %.1f%% of positive crops"
+        % (det.crop_threshold, 100.0 * crop_fpr, 100.0 * crop_recall))
     log("training took %.1f s" % (time.time() - t0))
     return det, report

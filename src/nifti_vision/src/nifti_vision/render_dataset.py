@@ -11,8 +11,10 @@ A detector window is square, centred on the rear box, side = WINDOW_MARGIN * box
 the window's width and most of its height, the framing of real road-camera car crops such as GTI's; 1.3 left
 a border of floor and wall that real crops do not have).
 
-Domain randomisation towards real road cameras (generate): cars of more varied proportions, oblique rears
-(up to 60 deg) and squeezed/stretched views as extra positives; optionally composites on procedural
+Domain randomisation towards real road cameras (generate): cars of more varied proportions, mostly in
+common real paints (the renderer gives each car its own body style from its seed), oblique rears (up to
+60 deg), squeezed/stretched views and whole-car views (the car with a small border squeezed into the
+square, as road-camera crops frame it) as extra positives; optionally composites on procedural
 road-side backgrounds, video degradation and procedural road-side negatives (these did not help on real
 crops, see the README).
 """
@@ -36,6 +38,7 @@ DISTANCE_RANGE = (2.0, 15.0)  # metres, camera to rear-face centre
 MIN_VISIBLE = 0.8  # fraction of the rear face's sample rays that must reach it
 IGNORE_VISIBLE = 0.25
 IGNORE_MAX_DISTANCE = 22.0
+CAR_PAINT_SHARE = 0.6  # car_variety: the share of cars in common real paints (see _random_color)
 
 
 
@@ -291,8 +294,21 @@ def _shipped(name):
     return _SHIPPED[name]
 
 
-def _random_color(rng):
-    if rng.random() < 0.5:
+# Common car paints (RGB): white, silver, grey, dark grey, black, dark blue, dark red, beige; real traffic is
+# mostly these, while the simulator's worlds use the saturated COLORS.
+CAR_PAINTS = ((226, 226, 222), (180, 182, 186), (120, 122, 126), (68, 70, 74), (30, 30, 34), (35, 45, 85),
+              (110, 25, 30), (190, 175, 145))
+CAR_PAINT_WEIGHTS = (0.2, 0.2, 0.15, 0.12, 0.15, 0.07, 0.06, 0.05)
+
+
+def _random_color(rng, paints=0.0):
+    """A random object colour: with probability `paints` a common car paint, else one of the simulator's
+    COLORS or (half of the rest) any hue."""
+    u = rng.random()
+    if u < paints:  # neutral paints stay nearly neutral: a brightness change and a slight tint
+        base = np.array(CAR_PAINTS[rng.choice(len(CAR_PAINTS), p=CAR_PAINT_WEIGHTS)], float)
+        return tuple(float(v) for v in np.clip(base * rng.uniform(0.85, 1.15) * rng.uniform(0.96, 1.04, 3), 0, 255))
+    if u < paints + 0.5 * (1.0 - paints):
         names = sorted(COLORS)
         base = np.array(COLORS[names[rng.integers(len(names))]], float)
     else:
@@ -337,7 +353,8 @@ def _footprint(obj, margin, step=0.1):
 
 def _place(rng, scene, occupancy, obj_class, distance_range, rear_bias, car_variety=False):
     """Add one object at a random free place; False when 40 tries found none. car_variety: cars vary
-    more in width and height (hatchbacks to vans: the body profile scales with the height)."""
+    more in width and height (hatchbacks to vans: the body profile scales with the height) and cars are
+    mostly in common real paints (CAR_PAINT_SHARE)."""
     base = OBJECT_DIMENSIONS[obj_class]
     cx, cy = scene.camera[:2]
     for _ in range(40):
@@ -353,7 +370,9 @@ def _place(rng, scene, occupancy, obj_class, distance_range, rear_bias, car_vari
             size = base * np.array([rng.uniform(0.9, 1.1), rng.uniform(0.85, 1.12), rng.uniform(0.85, 1.2)])
         else:
             size = base * rng.uniform(0.92, 1.08, 3)
-        obj = SceneObject(obj_class, x, y, yaw, *map(float, size), _random_color(rng), int(rng.integers(1 << 31)))
+        paints = CAR_PAINT_SHARE if obj_class == "car" and car_variety else 0.0
+        obj = SceneObject(obj_class, x, y, yaw, *map(float, size), _random_color(rng, paints),
+                          int(rng.integers(1 << 31)))
         # The camera must stay well outside the box.
         lx = math.cos(yaw) * (cx - x) + math.sin(yaw) * (cy - y)
         ly = -math.sin(yaw) * (cx - x) + math.cos(yaw) * (cy - y)
@@ -681,7 +700,7 @@ def _random_negative(rng, frame, camera_model, min_side, max_side, avoid):
 
 def generate(seed, scenes=200, camera_model=None, negatives_per_scene=12, positive_jitter=2,
              augment_crops=True, min_side=20.0, max_side=160.0, domain=0.0, outdoor_negatives_per_scene=0,
-             degrade_frames=0.0, car_variety=False, positive_max_angle=REAR_MAX_ANGLE, warp=0.0):
+             degrade_frames=0.0, car_variety=False, positive_max_angle=REAR_MAX_ANGLE, warp=0.0, whole_views=0):
     """Render `scenes` random scenes and cut positive and negative crops from them (deterministic).
     augment_crops: False, True (photometric jitter) or "strong" (also low resolution, blur, stripes).
     domain: the fraction of crops turned into road-camera look-alikes: the rendered objects composited in
@@ -691,7 +710,9 @@ def generate(seed, scenes=200, camera_model=None, negatives_per_scene=12, positi
     car_variety: cars of more varied proportions (random_scene). positive_max_angle: rears seen up to this
     angle (rad; otherwise as a positive: near enough, visible) also give positive crops, though evaluation
     ignores them beyond REAR_MAX_ANGLE. warp: positive views are also squeezed or stretched by up to
-    exp(+-warp) in aspect and scaled by up to exp(+-warp)."""
+    exp(+-warp) in aspect and scaled by up to exp(+-warp). whole_views: views per positive rear of its whole
+    box with a 2-15% border each way, squeezed into the square (the framing of real road-camera car crops,
+    which show the car's sides; the detector's square window is narrower than a rear)."""
     if augment_crops not in (False, True, "strong"):
         raise ValueError("augment_crops must be False, True or 'strong', got %r" % (augment_crops,))
     if not (0.0 <= domain <= 1.0 and 0.0 <= degrade_frames <= 1.0) or outdoor_negatives_per_scene < 0:
@@ -735,6 +756,12 @@ def generate(seed, scenes=200, camera_model=None, negatives_per_scene=12, positi
                 if warp:
                     scale *= math.exp(rng.uniform(-warp, warp))
                 views.append((x, y, side * scale, math.exp(rng.uniform(-warp, warp)) if warp else 1.0))
+            bx, by, bw, bh = rear.box
+            for _ in range(whole_views):
+                mw, mh = rng.uniform(1.04, 1.3), rng.uniform(1.04, 1.3)
+                x = bx + 0.5 * bw + rng.uniform(-0.03, 0.03) * bw
+                y = by + 0.5 * bh + rng.uniform(-0.03, 0.03) * bh
+                views.append((x, y, math.sqrt(mw * bw * mh * bh), math.sqrt(mw * bw / (mh * bh))))
             for v in views:
                 crop, done = cut(frame, mask, v[:3], (0.35, 0.75), True, aspect=v[3])
                 pos += [crop, crop[:, ::-1]]
