@@ -19,6 +19,7 @@ import shutil
 import socket
 import subprocess
 import sys
+import tempfile
 import threading
 import weakref
 from dataclasses import dataclass, field
@@ -149,6 +150,7 @@ class PrologEngine:
         self._lock = threading.RLock()
         self._mqi = None
         self._thread = None
+        self._socket_dir = None
         self.restarts = 0
         # snapshot of everything Prolog has accepted
         self._nodes: Dict[int, Node] = {}
@@ -190,16 +192,26 @@ class PrologEngine:
         return self._mqi.process_id() if self._mqi is not None else None
 
     def _launch(self):
-        # a Unix domain socket: no Nagle delay (TCP adds about 40 ms per query here)
-        mqi = self._sp.PrologMQI(prolog_path=str(Path(self.swipl).parent), unix_domain_socket="")
+        # A Unix domain socket: no Nagle delay (TCP adds about 40 ms per query here). In a private directory
+        # of our own: Prolog's default one is named by its pid, and one left by a killed engine whose pid comes
+        # round again makes the start fail ("make_directory/1: ... File exists").
+        # Socket paths must stay under 92 bytes: /tmp when TMPDIR is too deep.
+        socket_dir = tempfile.mkdtemp(prefix="nifti_mqi_")
+        socket_file = self._sp.PrologMQI.unix_domain_socket_file(socket_dir)
+        if len(socket_file.encode()) >= 92:
+            os.rmdir(socket_dir)
+            socket_dir = tempfile.mkdtemp(prefix="nifti_mqi_", dir="/tmp")
+            socket_file = self._sp.PrologMQI.unix_domain_socket_file(socket_dir)
+        mqi = self._sp.PrologMQI(prolog_path=str(Path(self.swipl).parent), unix_domain_socket=socket_file)
         thread = mqi.create_thread()
         try:
             thread.start()
         except Exception as e:
             mqi.stop(kill=True)
+            shutil.rmtree(socket_dir, ignore_errors=True)
             raise EngineError(f"could not start swipl: {e}") from e
         thread._socket = _GuardedSocket(thread._socket)
-        self._mqi, self._thread = mqi, thread
+        self._mqi, self._thread, self._socket_dir = mqi, thread, socket_dir
         try:
             self._raw(f"consult({atom(self.model)})", 60.0)
             if self._raw("current_predicate(api_plan/5)", 5.0) is not True:
@@ -209,8 +221,8 @@ class PrologEngine:
             raise
 
     def _kill(self):
-        mqi, thread = self._mqi, self._thread
-        self._mqi = self._thread = None
+        mqi, thread, socket_dir = self._mqi, self._thread, self._socket_dir
+        self._mqi = self._thread = self._socket_dir = None
         if mqi is None:
             return
         mqi.connection_failed = True
@@ -221,6 +233,7 @@ class PrologEngine:
                 pass
             thread._socket = None
         mqi.stop(kill=True)
+        shutil.rmtree(socket_dir, ignore_errors=True)
 
     def _alive(self) -> bool:
         return self._mqi is not None and self._mqi._process is not None and self._mqi._process.poll() is None

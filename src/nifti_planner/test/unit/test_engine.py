@@ -228,6 +228,20 @@ def test_restart_after_kill_keeps_knowledge(eng):
     assert eng.query("robot_node(N)") == ["N = 1"]
 
 
+def test_socket_directory_is_private_and_removed(tmp_path, monkeypatch):
+    # A stale directory named as Prolog's own default (by pid) cannot block the start: ours is fresh each
+    # time. pytest's tmp_path is too deep for a socket path (92 bytes): the engine falls back to /tmp.
+    monkeypatch.setattr("tempfile.tempdir", str(tmp_path))
+    first, second = PrologEngine(timeout_s=5.0), PrologEngine(timeout_s=5.0)
+    dirs = [Path(first._socket_dir), Path(second._socket_dir)]
+    assert dirs[0] != dirs[1] and all(d.parent == Path("/tmp") for d in dirs)
+    assert oct(dirs[0].stat().st_mode & 0o777) == "0o700"
+    assert first.query("X = 1") == ["X = 1"] and second.query("X = 2") == ["X = 2"]
+    first.close()
+    second.close()
+    assert not any(d.exists() for d in dirs)
+
+
 def test_hung_query_is_timed_out_and_engine_restarted(eng):
     eng.progress("start_toposeg", [], 1.0)
     old = eng.pid
