@@ -2,6 +2,7 @@
 """rostest (evaluation node) for the nav node in the simulator with SLAM (tunnel_accident; the map frame is
 the robot's start pose, 3 m from the tunnel's south wall on its right)."""
 import math
+import time
 import unittest
 
 import actionlib
@@ -55,15 +56,22 @@ class NavCheck(unittest.TestCase):
         rospy.sleep(4.0)
         moving = [s for t, s in speeds if t > rospy.Time.now() - rospy.Duration(1.0)]
         self.assertGreater(max(moving), 0.1, "the robot was not driving before the cancel")
-        cancelled = rospy.Time.now()
+        # Commands are told apart by arrival order: with the halt sent at once, the stop arrives within the
+        # same /clock tick as the cancel, so a time stamp alone cannot order the two.
+        cancelled, sent_before = rospy.Time.now(), len(commands)
         goto.cancel_goal()
         self.assertTrue(goto.wait_for_result(rospy.Duration(5)))
         self.assertEqual(goto.get_result().outcome, GotoPoseResult.PREEMPTED)
+        # Under load this process may see the commands late: wait for them by wall clock.
+        first_zero, waited = None, time.monotonic()
+        while first_zero is None and time.monotonic() - waited < 10.0:
+            time.sleep(0.05)
+            first_zero = next((i for i in range(sent_before, len(commands))
+                               if commands[i][1] == 0.0 and commands[i][2] == 0.0), None)
+        self.assertIsNotNone(first_zero, "no stop command after the cancel")
+        self.assertLess((commands[first_zero][0] - cancelled).to_sec(), 0.25)
         rospy.sleep(1.5)
-        zero = [t for t, v, w in commands if t > cancelled and v == 0.0 and w == 0.0]
-        self.assertTrue(zero, "no stop command after the cancel")
-        self.assertLess((zero[0] - cancelled).to_sec(), 0.25)
-        later = [t for t, v, w in commands if t > zero[0] and (v != 0.0 or w != 0.0)]
+        later = [c for c in commands[first_zero + 1:] if c[1] != 0.0 or c[2] != 0.0]
         self.assertFalse(later, "motion commands after the stop")
         self.assertLess(speeds[-1][1], 0.02, "still moving 1.5 s after the cancel")
 
