@@ -5,6 +5,7 @@
 #include <mrpt/maps/CMultiMetricMapPDF.h>
 #include <mrpt/maps/CMultiMetricMap.h>
 #include <mrpt/maps/COccupancyGridMap2D.h>
+#include <mrpt/maps/CSimplePointsMap.h>
 #include <mrpt/obs/CActionCollection.h>
 #include <mrpt/obs/CActionRobotMovement2D.h>
 #include <mrpt/obs/CObservation2DRangeScan.h>
@@ -12,11 +13,15 @@
 #include <mrpt/poses/CPose2D.h>
 #include <mrpt/poses/CPose3DPDFParticles.h>
 #include <mrpt/random.h>
+#include <mrpt/slam/CICP.h>
 #include <mrpt/slam/CMetricMapBuilderRBPF.h>
+
+#include <Eigen/Dense>
 
 #include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <functional>
 #include <opencv2/imgcodecs.hpp>
 #include <sstream>
 #include <stdexcept>
@@ -26,6 +31,10 @@ namespace nifti_slam {
 namespace {
 // Largest range step between neighbouring beams, relative to the range, that upsampling treats as one surface.
 constexpr float kMaxInterpolatedJump = 0.1f;
+// At most this many beams on each side of a return that scanInformation fits its line to.
+constexpr int kMaxNormalHalfWindow = 15;
+// A grid cell whose free probability is below this is occupied (for the point-to-line refinement).
+constexpr float kOccupiedFree = 0.4f;
 }  // namespace
 
 Pose2D compose(const Pose2D& a, const Pose2D& b) {
@@ -36,6 +45,146 @@ Pose2D compose(const Pose2D& a, const Pose2D& b) {
 Pose2D inverse(const Pose2D& p) {
   const double c = std::cos(p.yaw), s = std::sin(p.yaw);
   return {-c * p.x - s * p.y, s * p.x - c * p.y, -p.yaw};
+}
+
+std::vector<ScanLine> scanLines(const LaserScan& scan, double line_max_rms, double normal_span) {
+  const int n = static_cast<int>(scan.ranges.size());
+  std::vector<double> px(n), py(n);
+  std::vector<bool> valid(n);
+  const double c0 = std::cos(scan.sensor_pose.yaw), s0 = std::sin(scan.sensor_pose.yaw);
+  for (int i = 0; i < n; ++i) {
+    const float r = scan.ranges[i];
+    valid[i] = std::isfinite(r) && r > 0.0f && r < scan.range_max;
+    if (!valid[i]) continue;
+    const double a = scan.angle_min + i * scan.angle_increment;
+    const double lx = r * std::cos(a), ly = r * std::sin(a);  // in the laser frame
+    px[i] = scan.sensor_pose.x + c0 * lx - s0 * ly;
+    py[i] = scan.sensor_pose.y + s0 * lx + c0 * ly;
+  }
+  // Neighbours on one surface: both returns, no depth jump between them.
+  auto joined = [&](int a, int b) {
+    return valid[a] && valid[b] &&
+           std::fabs(scan.ranges[a] - scan.ranges[b]) <= kMaxInterpolatedJump * std::min(scan.ranges[a], scan.ranges[b]);
+  };
+  std::vector<ScanLine> out;
+  const double max_var = line_max_rms * line_max_rms;
+  const double span2 = normal_span * normal_span;
+  for (int i = 0; i < n; ++i) {
+    if (!valid[i]) continue;
+    // Grow the window symmetrically until it spans normal_span (a short window's normal is range noise).
+    int k = 0;
+    bool spans = false;
+    while (k < kMaxNormalHalfWindow && i - k - 1 >= 0 && i + k + 1 < n && joined(i - k - 1, i - k) &&
+           joined(i + k, i + k + 1)) {
+      ++k;
+      const double dx = px[i + k] - px[i - k], dy = py[i + k] - py[i - k];
+      if (dx * dx + dy * dy >= span2) {
+        spans = true;
+        break;
+      }
+    }
+    if (!spans) continue;
+    double mx = 0.0, my = 0.0;
+    const int m = 2 * k + 1;
+    for (int j = i - k; j <= i + k; ++j) {
+      mx += px[j];
+      my += py[j];
+    }
+    mx /= m;
+    my /= m;
+    Eigen::Matrix2d scatter = Eigen::Matrix2d::Zero();
+    for (int j = i - k; j <= i + k; ++j) {
+      const Eigen::Vector2d d(px[j] - mx, py[j] - my);
+      scatter += d * d.transpose();
+    }
+    scatter /= m;
+    Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> eig(scatter);
+    if (eig.eigenvalues()(0) > max_var) continue;  // not a line (a corner, clutter)
+    const Eigen::Vector2d normal = eig.eigenvectors().col(0);
+    out.push_back({px[i], py[i], normal.x(), normal.y()});
+  }
+  return out;
+}
+
+namespace {
+// d(n . (p + t + yaw x p)) / d(t, yaw) for a small motion of base_link (n, p in base_link).
+Eigen::Vector3d lineJacobian(const ScanLine& l) { return {l.nx, l.ny, l.ny * l.x - l.nx * l.y}; }
+}  // namespace
+
+std::array<double, 9> scanInformation(const LaserScan& scan, double point_std, double line_max_rms,
+                                      double normal_span) {
+  Eigen::Matrix3d info = Eigen::Matrix3d::Zero();
+  for (const auto& l : scanLines(scan, line_max_rms, normal_span)) {
+    const Eigen::Vector3d jac = lineJacobian(l);
+    info += jac * jac.transpose();
+  }
+  info /= point_std * point_std;
+  std::array<double, 9> out;
+  for (int r = 0; r < 3; ++r) {
+    for (int c = 0; c < 3; ++c) out[r * 3 + c] = info(r, c);
+  }
+  return out;
+}
+
+Gaussian3 refineWithOdometry(const std::vector<ScanLine>& lines, const NearestOccupied& nearest,
+                             const Pose2D& predicted, const Pose2D& start,
+                             const std::array<double, 9>& odometry_covariance, double point_std, int iterations) {
+  const Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>> c(odometry_covariance.data());
+  const Eigen::Matrix3d prior = c.inverse();
+  const double var = point_std * point_std;
+  Pose2D pose = start;
+  Eigen::Matrix3d total = prior;
+  for (int it = 0; it <= iterations; ++it) {
+    Eigen::Matrix3d h = Eigen::Matrix3d::Zero();
+    Eigen::Vector3d g = Eigen::Vector3d::Zero();
+    const double cy = std::cos(pose.yaw), sy = std::sin(pose.yaw);
+    for (const auto& l : lines) {
+      const double wx = pose.x + cy * l.x - sy * l.y, wy = pose.y + sy * l.x + cy * l.y;
+      double qx, qy;
+      if (!nearest(wx, wy, &qx, &qy)) continue;
+      const double nwx = cy * l.nx - sy * l.ny, nwy = sy * l.nx + cy * l.ny;  // the normal in the map frame
+      const double r = nwx * (wx - qx) + nwy * (wy - qy);
+      const double w = 1.0 / (1.0 + r * r / var);  // Cauchy: a wrong correspondence pulls little
+      const Eigen::Vector3d jac = lineJacobian(l);
+      h += (w / var) * jac * jac.transpose();
+      g += (w / var) * r * jac;
+    }
+    // The odometry prior on the offset from the prediction, in the prediction's frame.
+    const Pose2D e = compose(inverse(predicted), pose);
+    const Eigen::Vector3d ev(e.x, e.y, e.yaw);
+    total = h + prior;
+    if (it == iterations) break;  // the last pass only gives the information at the final pose
+    const Eigen::Vector3d step = -total.ldlt().solve(g + prior * ev);
+    pose = compose(pose, {step(0), step(1), step(2)});
+    if (step.head<2>().norm() < 1e-5 && std::fabs(step(2)) < 1e-6) {
+      total = h + prior;
+      break;
+    }
+  }
+  const Pose2D e = compose(inverse(predicted), pose);
+  const Eigen::Matrix3d cov = total.inverse();
+  Gaussian3 out;
+  out.mean = {e.x, e.y, e.yaw};
+  for (int r = 0; r < 3; ++r) {
+    for (int k = 0; k < 3; ++k) out.covariance[r * 3 + k] = 0.5 * (cov(r, k) + cov(k, r));
+  }
+  return out;
+}
+
+Gaussian3 fuseWithOdometry(const std::array<double, 3>& match, const std::array<double, 9>& information,
+                           const std::array<double, 9>& odometry_covariance) {
+  const Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>> h(information.data());
+  const Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>> c(odometry_covariance.data());
+  const Eigen::Vector3d m(match[0], match[1], match[2]);
+  const Eigen::Matrix3d total = h + c.inverse();
+  const Eigen::Matrix3d covariance = total.inverse();
+  const Eigen::Vector3d mean = covariance * (h * m);
+  Gaussian3 out;
+  for (int r = 0; r < 3; ++r) {
+    out.mean[r] = mean(r);
+    for (int k = 0; k < 3; ++k) out.covariance[r * 3 + k] = 0.5 * (covariance(r, k) + covariance(k, r));
+  }
+  return out;
 }
 
 std::string RbpfOptions::validate() const {
@@ -59,6 +208,12 @@ std::string RbpfOptions::validate() const {
   }
   if (!(laser_std > 0.0)) err << "laser_std must be > 0; ";
   if (beam_upsampling < 1 || beam_upsampling > 16) err << "beam_upsampling must be in 1..16; ";
+  if (!(scan_point_std > 0.0)) err << "scan_point_std must be > 0; ";
+  if (!(scan_line_max_rms > 0.0)) err << "scan_line_max_rms must be > 0; ";
+  if (!(scan_normal_span > 0.0)) err << "scan_normal_span must be > 0; ";
+  if (!(fusion_sample_scale >= 0.0)) err << "fusion_sample_scale must be >= 0; ";
+  if (refine_iterations < 0 || refine_iterations > 50) err << "refine_iterations must be in 0..50; ";
+  if (!(refine_max_distance > 0.0)) err << "refine_max_distance must be > 0; ";
   return err.str();
 }
 
@@ -134,6 +289,12 @@ const OptionField kOptionFields[] = {
     NIFTI_REAL(motion_min_std_yaw_deg),
     NIFTI_REAL(laser_std),
     NIFTI_INT(beam_upsampling),
+    NIFTI_REAL(scan_point_std),
+    NIFTI_REAL(scan_line_max_rms),
+    NIFTI_REAL(scan_normal_span),
+    NIFTI_REAL(fusion_sample_scale),
+    NIFTI_INT(refine_iterations),
+    NIFTI_REAL(refine_max_distance),
 };
 #undef NIFTI_REAL
 #undef NIFTI_INT
@@ -148,6 +309,8 @@ std::vector<std::pair<std::string, double>> optionValues(const RbpfOptions& opti
   }
   out.emplace_back("no_return_as_free", options.no_return_as_free ? 1.0 : 0.0);
   out.emplace_back("exact_insertion_angles", options.exact_insertion_angles ? 1.0 : 0.0);
+  out.emplace_back("odometry_fusion", options.odometry_fusion ? 1.0 : 0.0);
+  out.emplace_back("refine_from_prediction", options.refine_from_prediction ? 1.0 : 0.0);
   out.emplace_back("seed", options.seed);
   return out;
 }
@@ -160,6 +323,14 @@ std::string setOption(RbpfOptions& options, const std::string& name, double valu
   }
   if (name == "exact_insertion_angles") {
     options.exact_insertion_angles = value != 0.0;
+    return {};
+  }
+  if (name == "odometry_fusion") {
+    options.odometry_fusion = value != 0.0;
+    return {};
+  }
+  if (name == "refine_from_prediction") {
+    options.refine_from_prediction = value != 0.0;
     return {};
   }
   if (name == "seed") {
@@ -194,6 +365,7 @@ struct RbpfSlam::Impl {
   double last_stamp = 0.0;
   std::vector<std::pair<double, Pose2D>> update_log;  // (stamp, odometry) of every filter update
   size_t odometry_jumps = 0;
+  size_t fused_proposals = 0, odometry_fallbacks = 0;
 
   void start() {
     mrpt::random::getRandomGenerator().randomize(options.seed);
@@ -203,6 +375,104 @@ struct RbpfSlam::Impl {
     started = false;
     update_log.clear();
     odometry_jumps = 0;
+    fused_proposals = 0;
+    odometry_fallbacks = 0;
+  }
+
+  // The optimal proposal with odometry fusion (see RbpfOptions::odometry_fusion), then MRPT's normalisation and
+  // resampling as CParticleFilter::executeOn does them. `information` is scanInformation of the scan.
+  void fusedProposalStep(const mrpt::obs::CActionRobotMovement2D& action, const mrpt::obs::CSensoryFrame& frame,
+                         const std::array<double, 9>& information, const std::vector<ScanLine>& lines) {
+    const auto& pf = construction.PF_options;
+    mrpt::slam::CICP icp(construction.predictionOptions.icp_params);
+    icp.options.skip_cov_calculation = true;  // the fusion uses the scan's information instead
+    // The scan as MRPT's optimal proposal matches it.
+    mrpt::maps::CSimplePointsMap local;
+    local.insertionOptions.minDistBetweenLaserPoints = 0.02f;
+    local.insertionOptions.isPlanarMap = true;
+    frame.insertObservationsInto(local);
+    const mrpt::poses::CPose2D increment = action.poseChange->getMeanVal();
+    // The motion model's covariance is in the frame of the pose before the motion: turn it into the frame of
+    // the predicted pose, where the match offset is expressed.
+    const auto odo_cov = action.poseChange->getCovariance();
+    const double cy = std::cos(increment.phi()), sy = std::sin(increment.phi());
+    Eigen::Matrix3d rot;
+    rot << cy, sy, 0.0, -sy, cy, 0.0, 0.0, 0.0, 1.0;
+    Eigen::Matrix3d cov_prediction;
+    for (int r = 0; r < 3; ++r) {
+      for (int c = 0; c < 3; ++c) cov_prediction(r, c) = odo_cov(r, c);
+    }
+    cov_prediction = rot * cov_prediction * rot.transpose();
+    std::array<double, 9> odometry_covariance;
+    for (int r = 0; r < 3; ++r) {
+      for (int c = 0; c < 3; ++c) odometry_covariance[r * 3 + c] = cov_prediction(r, c);
+    }
+    const std::array<double, 9> no_information{};
+    auto& rng = mrpt::random::getRandomGenerator();
+    for (size_t i = 0; i < set->m_particles.size(); ++i) {
+      auto& particle = set->m_particles[i];
+      const mrpt::poses::CPose2D last(mrpt::poses::CPose3D(particle.d->robotPath.back()));
+      const mrpt::poses::CPose2D predicted = last + increment;
+      const auto grid = particle.d->mapTillNow.mapByClass<mrpt::maps::COccupancyGridMap2D>();
+      mrpt::slam::CICP::TReturnInfo icp_info;
+      const mrpt::poses::CPose2D matched = icp.Align(grid.get(), &local, predicted, icp_info)->getMeanVal();
+      ++fused_proposals;
+      const bool good = icp_info.goodness >= construction.predictionOptions.ICPGlobalAlign_MinQuality;
+      if (!good) ++odometry_fallbacks;
+      const mrpt::poses::CPose2D offset = matched - predicted;  // the match in the predicted pose's frame
+      Gaussian3 fused;
+      if (options.refine_iterations > 0) {
+        // Point-to-line Gauss-Newton with the odometry prior, from the match (or the prediction if it is poor).
+        const double res = grid->getResolution();
+        const int reach = std::max(1, static_cast<int>(std::ceil(options.refine_max_distance / res)));
+        const double max_d2 = options.refine_max_distance * options.refine_max_distance;
+        const NearestOccupied nearest = [&](double wx, double wy, double* qx, double* qy) {
+          const int cx = grid->x2idx(wx), cy = grid->y2idx(wy);
+          double best = max_d2;
+          bool found = false;
+          for (int y = std::max(0, cy - reach); y <= std::min<int>(grid->getSizeY() - 1, cy + reach); ++y) {
+            for (int x = std::max(0, cx - reach); x <= std::min<int>(grid->getSizeX() - 1, cx + reach); ++x) {
+              if (grid->getCell(x, y) >= kOccupiedFree) continue;
+              const double ox = grid->idx2x(x), oy = grid->idx2y(y);
+              const double d2 = (ox - wx) * (ox - wx) + (oy - wy) * (oy - wy);
+              if (d2 < best) {
+                best = d2;
+                *qx = ox;
+                *qy = oy;
+                found = true;
+              }
+            }
+          }
+          return found;
+        };
+        const mrpt::poses::CPose2D from = good && !options.refine_from_prediction ? matched : predicted;
+        fused = refineWithOdometry(lines, nearest, {predicted.x(), predicted.y(), predicted.phi()},
+                                   {from.x(), from.y(), from.phi()}, odometry_covariance, options.scan_point_std,
+                                   options.refine_iterations);
+      } else {
+        fused = fuseWithOdometry({offset.x(), offset.y(), offset.phi()}, good ? information : no_information,
+                                 odometry_covariance);
+      }
+      Eigen::Vector3d draw(fused.mean[0], fused.mean[1], fused.mean[2]);
+      if (options.fusion_sample_scale > 0.0) {
+        const Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>> cov(fused.covariance.data());
+        const Eigen::LLT<Eigen::Matrix3d> llt(cov);
+        if (llt.info() == Eigen::Success) {
+          const Eigen::Vector3d z(rng.drawGaussian1D_normalized(), rng.drawGaussian1D_normalized(),
+                                  rng.drawGaussian1D_normalized());
+          const Eigen::Matrix3d lower = llt.matrixL();
+          draw += options.fusion_sample_scale * (lower * z);
+        }
+      }
+      const mrpt::poses::CPose2D pose = predicted + mrpt::poses::CPose2D(draw(0), draw(1), draw(2));
+      const mrpt::poses::CPose3D pose3(pose);
+      particle.d->robotPath.push_back(pose3.asTPose());
+      double log_likelihood = 0.0;
+      for (const auto& obs : frame) log_likelihood += particle.d->mapTillNow.computeObservationLikelihood(*obs, pose3);
+      particle.log_w += pf.powFactor * log_likelihood;
+    }
+    set->normalizeWeights();
+    if (set->ESS() < pf.BETA) set->performResampling(pf);
   }
 
   // Lets MRPT insert observations into the particles' grids itself, or not.
@@ -343,10 +613,17 @@ bool RbpfSlam::addScan(const Pose2D& odometry, const LaserScan& scan, double sta
   try {
     // What CMetricMapBuilderRBPF::processActionObservation does when it updates (the gating is ours): one
     // particle filter step, then the scan goes into every particle's map at its new pose.
-    mrpt::bayes::CParticleFilter filter;
-    filter.m_options = d.construction.PF_options;
-    filter.setVerbosityLevel(mrpt::system::LVL_ERROR);
-    filter.executeOn(*d.set, &actions, &frame);
+    if (d.options.odometry_fusion && d.options.pf_algorithm == 2 && d.started) {
+      d.fusedProposalStep(action, frame,
+                          scanInformation(scan, d.options.scan_point_std, d.options.scan_line_max_rms,
+                                          d.options.scan_normal_span),
+                          scanLines(scan, d.options.scan_line_max_rms, d.options.scan_normal_span));
+    } else {  // MRPT's filter step (its first one leaves the particles where they are)
+      mrpt::bayes::CParticleFilter filter;
+      filter.m_options = d.construction.PF_options;
+      filter.setVerbosityLevel(mrpt::system::LVL_ERROR);
+      filter.executeOn(*d.set, &actions, &frame);
+    }
     d.setGridInsertion(!d.options.exact_insertion_angles);
     d.set->insertObservation(frame);
     if (d.options.exact_insertion_angles) d.insertIntoGrids(*obs);
@@ -363,6 +640,10 @@ bool RbpfSlam::addScan(const Pose2D& odometry, const LaserScan& scan, double sta
 size_t RbpfSlam::updates() const { return impl_->update_log.size(); }
 
 size_t RbpfSlam::odometryJumps() const { return impl_->odometry_jumps; }
+
+size_t RbpfSlam::fusedProposals() const { return impl_->fused_proposals; }
+
+size_t RbpfSlam::odometryFallbacks() const { return impl_->odometry_fallbacks; }
 
 PoseWithCovariance RbpfSlam::currentPose() const {
   const Impl& d = *impl_;

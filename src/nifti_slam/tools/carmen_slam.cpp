@@ -5,6 +5,7 @@
 // filter; the laser's mount is taken from the laser pose relative to it. Ranges at or beyond --range-max
 // (default 81 m: CARMEN writes 81.91 for a no-return) are no-returns.
 #include <chrono>
+#include <ctime>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -99,6 +100,7 @@ int main(int argc, char** argv) {
 
   nifti_slam::RbpfSlam slam(options);
   const auto start = std::chrono::steady_clock::now();
+  const std::clock_t cpu_start = std::clock();
   for (const auto& l : lines) {
     nifti_slam::LaserScan scan;
     const size_t n = l.ranges.size();
@@ -110,6 +112,7 @@ int main(int argc, char** argv) {
     slam.addScan(l.odometry, scan, l.stamp);
   }
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const double cpu_seconds = static_cast<double>(std::clock() - cpu_start) / CLOCKS_PER_SEC;
 
   const auto path = slam.bestPath();
   std::ofstream out(argv[2]);
@@ -125,7 +128,9 @@ int main(int argc, char** argv) {
     if (!error.empty()) std::cerr << "carmen_slam: " << error << "\n";
   }
   const double duration = lines.back().stamp - lines.front().stamp;
-  std::printf("scans %zu updates %zu log_s %.1f processing_s %.2f realtime_factor %.1f\n", lines.size(),
-              slam.updates(), duration, seconds, duration / seconds);
+  std::printf("scans %zu updates %zu log_s %.1f processing_s %.2f realtime_factor %.1f cpu_s %.2f "
+              "cpu_realtime_factor %.1f fused_proposals %zu odometry_fallbacks %zu\n",
+              lines.size(), slam.updates(), duration, seconds, duration / seconds, cpu_seconds,
+              duration / cpu_seconds, slam.fusedProposals(), slam.odometryFallbacks());
   return 0;
 }

@@ -5,6 +5,7 @@
 
 #include <array>
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -48,6 +49,23 @@ struct RbpfOptions {
   double icp_alpha = 0.50;
   double icp_smallest_threshold_dist = 0.10;
   double icp_min_quality = 0.5;  // below this matching ratio a particle falls back to odometry
+  // Odometry fusion in the optimal proposal (pf_algorithm 2 only). MRPT samples each particle from its ICP match
+  // alone, so where the scan does not fix a direction (along a corridor) the match slides and odometry is lost.
+  // With odometry_fusion the core runs the proposal itself: the same ICP from the odometry prediction, then the
+  // product of the match (as a Gaussian with the scan's point-to-line information, scanInformation) and the
+  // odometry motion model's Gaussian; each particle is drawn from that product (fuseWithOdometry) and weighted by
+  // the scan likelihood as before. Poorly observed directions keep the odometry motion, well observed ones the match.
+  bool odometry_fusion = false;
+  double scan_point_std = 0.05;      // m, per-return std-dev in the scan information (correlations, map error)
+  double scan_line_max_rms = 0.03;   // m, a return counts when its neighbours fit a line this well
+  double scan_normal_span = 0.3;     // m, the neighbours of a return span this much (up to 15 beams each side)
+  double fusion_sample_scale = 1.0;  // draws from the product's covariance times this (0: its mean)
+  // > 0: instead of the product with the ICP match, this many Gauss-Newton steps of point-to-line matching
+  // (the scan's lines against the nearest occupied cell within refine_max_distance) with the odometry prior,
+  // from the ICP match (refineWithOdometry); its mean and inverse Hessian make the proposal.
+  int refine_iterations = 0;
+  double refine_max_distance = 0.2;  // m
+  bool refine_from_prediction = false;  // start the refinement at the odometry prediction, not the ICP match
   // Odometry motion model (MRPT Gaussian, its defaults): xy std-dev = a1 [m/m] * trans + a2 [m/deg] * rot,
   // yaw std-dev = a3 [deg/m] * trans + a4 [deg/deg] * rot
   std::array<double, 4> motion_alphas{{0.01, 0.0573, 0.01745, 0.05}};
@@ -82,6 +100,41 @@ struct LaserScan {
   double sensor_height = 0.0;
 };
 
+// Information matrix (x, y, yaw, row-major; inverse covariance) that `scan` gives about the pose of base_link,
+// in base_link: every return whose neighbours on one surface (the fewest beams each side, up to 15, that span
+// `normal_span`: a shorter window's normal is mostly range noise) fit a line with an RMS residual up to
+// `line_max_rms` adds J^T J / point_std^2, J = d(n . p)/d(x, y, yaw) for its normal n and point p. A corridor's
+// walls give (almost) no information along it; a room's walls give it in every direction.
+std::array<double, 9> scanInformation(const LaserScan& scan, double point_std, double line_max_rms,
+                                      double normal_span);
+
+// A scan return on a line: the point and the line's unit normal, in base_link.
+struct ScanLine {
+  double x, y, nx, ny;
+};
+// The returns of `scan` whose neighbours lie on a line (see scanInformation), with the lines' normals.
+std::vector<ScanLine> scanLines(const LaserScan& scan, double line_max_rms, double normal_span);
+
+struct Gaussian3 {
+  std::array<double, 3> mean{};        // x, y, yaw
+  std::array<double, 9> covariance{};  // row-major
+};
+// The product of two Gaussians on a pose offset from the odometry prediction: the scan match (offset `match`,
+// information `information`) and the odometry prediction (offset 0, covariance `odometry_covariance`):
+// covariance (H + C^-1)^-1, mean (H + C^-1)^-1 H match. Where H is zero the mean stays on odometry.
+Gaussian3 fuseWithOdometry(const std::array<double, 3>& match, const std::array<double, 9>& information,
+                           const std::array<double, 9>& odometry_covariance);
+
+// The map's nearest occupied point to (x, y) within the search distance: true and its coordinates, or false.
+using NearestOccupied = std::function<bool(double x, double y, double* qx, double* qy)>;
+// Point-to-line Gauss-Newton on the scan's lines against `nearest`, with the odometry prior N(predicted,
+// odometry_covariance in the predicted pose's frame), starting at `start`, Cauchy-weighted residuals with
+// scale point_std. Returns the offset of the optimum from `predicted` (x, y, yaw in its frame) and the inverse
+// of the final Hessian (scan + prior) as covariance.
+Gaussian3 refineWithOdometry(const std::vector<ScanLine>& lines, const NearestOccupied& nearest,
+                             const Pose2D& predicted, const Pose2D& start,
+                             const std::array<double, 9>& odometry_covariance, double point_std, int iterations);
+
 struct PoseWithCovariance {
   Pose2D pose;
   std::array<double, 9> covariance{};  // x, y, yaw row-major
@@ -106,6 +159,10 @@ class RbpfSlam {
 
   size_t updates() const;  // number of filter updates since reset
   size_t odometryJumps() const;  // odometry steps beyond odometry_jump_limit since reset
+  // With odometry_fusion: particle proposals since reset, and those whose ICP match was too poor
+  // (icp_min_quality), drawn from odometry alone.
+  size_t fusedProposals() const;
+  size_t odometryFallbacks() const;
   // Best estimate of base_link in the map frame at the last scan's time, with covariance.
   PoseWithCovariance currentPose() const;
   // map -> odom at the last scan's time.

@@ -305,3 +305,98 @@ int main(int argc, char** argv) {
   testing::InitGoogleTest(&argc, argv);
   return RUN_ALL_TESTS();
 }
+
+namespace {
+
+// Range from (x, y) along `angle` inside a corridor: walls at y = -1.5 and y = 1.5, open along x (beyond range).
+double corridorRange(double x, double y, double angle) {
+  const double dy = std::sin(angle);
+  if (std::fabs(dy) < 1e-9) return std::numeric_limits<double>::infinity();
+  const double t = dy > 0 ? (1.5 - y) / dy : (-1.5 - y) / dy;
+  return t;
+}
+
+nifti_slam::LaserScan corridorScan(const Pose2D& p, std::mt19937& rng) {
+  std::normal_distribution<double> noise(0.0, 0.01);
+  nifti_slam::LaserScan scan;
+  scan.angle_min = -M_PI / 2;
+  scan.angle_increment = M_PI / 360.0;
+  scan.range_max = 30.0;
+  for (int i = 0; i <= 360; ++i) {
+    const double r = corridorRange(p.x, p.y, p.yaw + scan.angle_min + i * scan.angle_increment);
+    scan.ranges.push_back(r < scan.range_max ? static_cast<float>(r + noise(rng))
+                                             : std::numeric_limits<float>::infinity());
+  }
+  return scan;
+}
+
+double at(const std::array<double, 9>& m, int r, int c) { return m[r * 3 + c]; }
+
+}  // namespace
+
+TEST(ScanInformation, ACorridorTellsNothingAlongItARoomEverything) {
+  std::mt19937 rng(1);
+  const auto corridor = nifti_slam::scanInformation(corridorScan({0.0, 0.3, 0.0}, rng), 0.05, 0.03, 0.3);
+  EXPECT_GT(at(corridor, 1, 1), 1e5);  // across: hundreds of returns on the walls
+  EXPECT_GT(at(corridor, 2, 2), 1e5);  // yaw: long walls
+  EXPECT_LT(at(corridor, 0, 0), 1e-3 * at(corridor, 1, 1));  // along: nothing
+  // Facing a wall, the corridor runs along the robot's y axis.
+  const auto facing = nifti_slam::scanInformation(corridorScan({0.0, 0.3, M_PI / 2}, rng), 0.05, 0.03, 0.3);
+  EXPECT_GT(at(facing, 0, 0), 1e5);
+  EXPECT_LT(at(facing, 1, 1), 1e-3 * at(facing, 0, 0));
+  const auto room_scan = scanAt({2.0, 2.0, 0.4}, rng);
+  const auto room = nifti_slam::scanInformation(room_scan, 0.05, 0.03, 0.3);
+  EXPECT_GT(at(room, 0, 0), 0.1 * at(room, 1, 1));
+  EXPECT_GT(at(room, 1, 1), 0.1 * at(room, 0, 0));
+  // Twice the point std-dev: a quarter of the information.
+  const auto half = nifti_slam::scanInformation(room_scan, 0.1, 0.03, 0.3);
+  EXPECT_NEAR(at(half, 0, 0) / at(room, 0, 0), 0.25, 1e-9);
+}
+
+TEST(FuseWithOdometry, KeepsOdometryWhereTheScanIsBlind) {
+  const std::array<double, 9> odometry{1e-4, 0, 0, 0, 1e-4, 0, 0, 0, 1e-4};
+  // Blind along x, sure across and in yaw: x stays on odometry, y and yaw follow the match.
+  const std::array<double, 9> corridor{0, 0, 0, 0, 1e8, 0, 0, 0, 1e8};
+  auto fused = nifti_slam::fuseWithOdometry({0.3, 0.1, 0.02}, corridor, odometry);
+  EXPECT_NEAR(fused.mean[0], 0.0, 1e-9);
+  EXPECT_NEAR(fused.mean[1], 0.1, 1e-4);
+  EXPECT_NEAR(fused.mean[2], 0.02, 1e-4);
+  EXPECT_NEAR(fused.covariance[0], 1e-4, 1e-9);  // odometry's uncertainty along x
+  EXPECT_LT(fused.covariance[4], 1e-7);
+  // Equal information: halfway, half the variance.
+  const std::array<double, 9> equal{1e4, 0, 0, 0, 1e4, 0, 0, 0, 1e4};
+  fused = nifti_slam::fuseWithOdometry({0.2, -0.2, 0.02}, equal, odometry);
+  EXPECT_NEAR(fused.mean[0], 0.1, 1e-9);
+  EXPECT_NEAR(fused.mean[1], -0.1, 1e-9);
+  EXPECT_NEAR(fused.mean[2], 0.01, 1e-9);
+  EXPECT_NEAR(fused.covariance[8], 0.5e-4, 1e-12);
+  // No scan information at all: the odometry prediction itself.
+  fused = nifti_slam::fuseWithOdometry({0.2, -0.2, 0.02}, {}, odometry);
+  EXPECT_NEAR(fused.mean[0], 0.0, 1e-12);
+  EXPECT_NEAR(fused.covariance[0], 1e-4, 1e-12);
+}
+
+// Down a featureless corridor with exact odometry the filter must not slide along it.
+double corridorDrive(const nifti_slam::RbpfOptions& options) {
+  nifti_slam::RbpfSlam slam(options);
+  std::mt19937 rng(2);
+  Pose2D truth{0.0, 0.3, 0.0};
+  double max_along = 0.0, stamp = 0.0;
+  for (int i = 0; i < 150; ++i) {
+    truth = nifti_slam::compose(truth, {0.1, 0.0, 0.0});
+    stamp += 0.1;
+    slam.addScan({truth.x, 0.0, 0.0}, corridorScan(truth, rng), stamp);
+    max_along = std::max(max_along, std::fabs(slam.currentPose().pose.x - truth.x));
+  }
+  return max_along;
+}
+
+TEST(RbpfSlam, OdometryFusionHoldsOdometryAlongACorridor) {
+  nifti_slam::RbpfOptions options;
+  options.odometry_fusion = true;
+  const double fused = corridorDrive(options);
+  options.odometry_fusion = false;
+  const double mrpt = corridorDrive(options);
+  std::printf("along-corridor error: fused %.3f m, MRPT's proposal %.3f m\n", fused, mrpt);
+  EXPECT_LT(fused, 0.05);
+}
