@@ -7,7 +7,9 @@
 Runs devel/lib/nifti_slam/carmen_slam (the same core as the node) on growing prefixes of the log and scores
 each with the relations inside it. Flat JSON keys are those of the full log; per prefix they carry a suffix
 "_<percent>pct". Baselines in the same run: raw odometry's error. Published: GMapping 0.049 +- 0.049 m,
-graph SLAM 0.004 +- 0.009 m. Targets: error at or below GMapping's, >= 10x faster than real time.
+graph SLAM 0.004 +- 0.009 m. Targets: error at or below GMapping's, >= 10x faster than real time
+(realtime_factor: wall clock; cpu_realtime_factor: the process's CPU time, which load on the machine does not
+distort).
 """
 import argparse
 import json
@@ -58,6 +60,7 @@ def run_prefix(tool, lines, relations, fraction, workdir, extra):
     baseline = relation_error_summary(load_trajectory(odom), inside)
     summary.update({
         "realtime_factor": float(figures["realtime_factor"]),
+        "cpu_realtime_factor": float(figures["cpu_realtime_factor"]),
         "processing_s": float(figures["processing_s"]),
         "log_s": float(figures["log_s"]),
         "filter_updates": int(figures["updates"]),
@@ -86,10 +89,11 @@ def main():
         for fraction in sorted(float(f) for f in args.fractions.split(",")):
             summary = run_prefix(tool, lines, relations, fraction, Path(tmp), args.options)
             print("%5.0f%% of the log (%6.1f s, %4d relations): %.4f +- %.4f m, %.2f +- %.2f deg, %.1fx real time"
-                  " (odometry alone: %.3f m)" % (100 * fraction, summary["log_s"], summary["relations"],
-                                                  summary["trans_err_mean_m"], summary["trans_err_std_m"],
-                                                  summary["rot_err_mean_deg"], summary["rot_err_std_deg"],
-                                                  summary["realtime_factor"], summary["odometry_trans_err_mean_m"]))
+                  " (%.1fx in CPU time; odometry alone: %.3f m)" % (
+                      100 * fraction, summary["log_s"], summary["relations"], summary["trans_err_mean_m"],
+                      summary["trans_err_std_m"], summary["rot_err_mean_deg"], summary["rot_err_std_deg"],
+                      summary["realtime_factor"], summary["cpu_realtime_factor"],
+                      summary["odometry_trans_err_mean_m"]))
             suffix = "" if fraction == 1.0 else "_%dpct" % round(100 * fraction)
             figures.update({key + suffix: value for key, value in summary.items()})
     print("published: GMapping 0.049 +- 0.049 m, graph SLAM 0.004 +- 0.009 m")

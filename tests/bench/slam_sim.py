@@ -2,7 +2,7 @@
 """SLAM in the simulator: absolute trajectory error and map agreement on a fixed loop per world.
 
     source devel/setup.bash && .venv/bin/python tests/bench/slam_sim.py [--worlds tunnel_accident,office_rescue]
-        [--seeds 0,1,2] [--json PATH] [--keep DIR] [option=value ...]
+        [--seeds 0,1,2] [--json PATH] [--keep DIR] [--config YAML] [option=value ...]
 
 The ROS-free simulator (nifti_sim.Simulator, the sim node's defaults: odometry alphas 0.02 0.01 0.02 0.01,
 10 Hz laser) drives a fixed loop of waypoints on its true pose and logs laser + odometry as CARMEN FLASER
@@ -13,7 +13,9 @@ anchored at the start pose, as the map frame is. Figures per world (keys suffixe
   map_agreement    fraction of known map cells that match the world (free over free space, occupied within
                    one map cell of a wall or object); occupied_agreement for occupied cells alone (double walls
                    after a bad loop closure lower it)
-Target (issue 4): ATE RMS under 0.10 m. Extra arguments option=value go to the SLAM core.
+Target (issue 4): ATE RMS under 0.10 m. The core gets the options of --config (default
+src/nifti_slam/config/sim.yaml, what launch/sim_slam.launch loads over the defaults; --config none: the
+core's defaults), then the extra arguments option=value, which override them.
 """
 import argparse
 import json
@@ -176,6 +178,14 @@ def run_world(tool, world_name, seed, workdir, extra):
     }
 
 
+def config_options(path):
+    """A SLAM parameter file as carmen_slam arguments name=value (booleans as 1/0)."""
+    if path == "none":
+        return []
+    values = yaml.safe_load(Path(path).read_text()) or {}
+    return ["%s=%s" % (key, int(value) if isinstance(value, bool) else value) for key, value in values.items()]
+
+
 def main():
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--worlds", default="tunnel_accident,office_rescue")
@@ -183,7 +193,10 @@ def main():
     parser.add_argument("--json", help="write the flat figures here")
     parser.add_argument("--keep", help="keep logs, trajectories and maps in this folder")
     parser.add_argument("--tool", default=str(ROOT / "devel" / "lib" / "nifti_slam" / "carmen_slam"))
+    parser.add_argument("--config", default=str(ROOT / "src" / "nifti_slam" / "config" / "sim.yaml"),
+                        help="SLAM parameter file for the core ('none': its defaults)")
     args, extra = parser.parse_known_args()
+    extra = config_options(args.config) + extra
     if not os.access(args.tool, os.X_OK):
         sys.exit("slam_sim: %s not built; run 'bash catkin_ws_setup.sh' first" % args.tool)
     seeds = [int(s) for s in args.seeds.split(",")]

@@ -1,7 +1,10 @@
 # nifti_slam defaults for a real 180 degree SICK LMS laser, tuned on the MIT CSAIL log (tests/bench/slam_csail.py).
 # Every key is a node parameter; the README documents each one. The simulator adds config/sim.yaml.
 particles: 15
-pf_algorithm: 2            # Grisetti's ICP-based optimal proposal
+pf_algorithm: 2            # Grisetti's ICP-based optimal proposal ...
+odometry_fusion: 1         # ... run by the core, with the odometry motion model as a prior (MRPT's samples
+refine_iterations: 5       # from the ICP match alone): point-to-line Gauss-Newton from the ICP match
+scan_point_std: 0.05       # m
 resampling_method: 0
 resample_ess_threshold: 0.5
 linear_update: 0.5

@@ -21,6 +21,7 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <random>
 #include <functional>
 #include <opencv2/imgcodecs.hpp>
 #include <sstream>
@@ -366,9 +367,12 @@ struct RbpfSlam::Impl {
   std::vector<std::pair<double, Pose2D>> update_log;  // (stamp, odometry) of every filter update
   size_t odometry_jumps = 0;
   size_t fused_proposals = 0, odometry_fallbacks = 0;
+  // Draws of the fused proposal (MRPT's global generator keeps a cached Gaussian across reseeding).
+  std::mt19937 rng;
 
   void start() {
     mrpt::random::getRandomGenerator().randomize(options.seed);
+    rng.seed(options.seed);
     set = std::make_unique<mrpt::maps::CMultiMetricMapPDF>(construction.PF_options, construction.mapsInitializers,
                                                            construction.predictionOptions);
     set->setVerbosityLevel(mrpt::system::LVL_ERROR);
@@ -408,7 +412,7 @@ struct RbpfSlam::Impl {
       for (int c = 0; c < 3; ++c) odometry_covariance[r * 3 + c] = cov_prediction(r, c);
     }
     const std::array<double, 9> no_information{};
-    auto& rng = mrpt::random::getRandomGenerator();
+    std::normal_distribution<double> normal(0.0, 1.0);
     for (size_t i = 0; i < set->m_particles.size(); ++i) {
       auto& particle = set->m_particles[i];
       const mrpt::poses::CPose2D last(mrpt::poses::CPose3D(particle.d->robotPath.back()));
@@ -458,8 +462,7 @@ struct RbpfSlam::Impl {
         const Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>> cov(fused.covariance.data());
         const Eigen::LLT<Eigen::Matrix3d> llt(cov);
         if (llt.info() == Eigen::Success) {
-          const Eigen::Vector3d z(rng.drawGaussian1D_normalized(), rng.drawGaussian1D_normalized(),
-                                  rng.drawGaussian1D_normalized());
+          const Eigen::Vector3d z(normal(rng), normal(rng), normal(rng));
           const Eigen::Matrix3d lower = llt.matrixL();
           draw += options.fusion_sample_scale * (lower * z);
         }
@@ -613,7 +616,17 @@ bool RbpfSlam::addScan(const Pose2D& odometry, const LaserScan& scan, double sta
   try {
     // What CMetricMapBuilderRBPF::processActionObservation does when it updates (the gating is ours): one
     // particle filter step, then the scan goes into every particle's map at its new pose.
-    if (d.options.odometry_fusion && d.options.pf_algorithm == 2 && d.started) {
+    const bool fusion = d.options.odometry_fusion && d.options.pf_algorithm == 2;
+    if (fusion && !d.started) {
+      // The first scan starts the map where odometry puts the robot (the map frame is the odometry frame at
+      // the start), every particle alike: MRPT's optimal proposal would match it against the empty map and
+      // scatter the particles by its minimum covariance, drawn from its global generator.
+      const mrpt::poses::CPose2D step(motion.x, motion.y, motion.yaw);
+      for (auto& particle : d.set->m_particles) {
+        const mrpt::poses::CPose2D last(mrpt::poses::CPose3D(particle.d->robotPath.back()));
+        particle.d->robotPath.push_back(mrpt::poses::CPose3D(last + step).asTPose());
+      }
+    } else if (fusion) {
       d.fusedProposalStep(action, frame,
                           scanInformation(scan, d.options.scan_point_std, d.options.scan_line_max_rms,
                                           d.options.scan_normal_span),

@@ -55,7 +55,7 @@ struct RbpfOptions {
   // product of the match (as a Gaussian with the scan's point-to-line information, scanInformation) and the
   // odometry motion model's Gaussian; each particle is drawn from that product (fuseWithOdometry) and weighted by
   // the scan likelihood as before. Poorly observed directions keep the odometry motion, well observed ones the match.
-  bool odometry_fusion = false;
+  bool odometry_fusion = true;
   double scan_point_std = 0.05;      // m, per-return std-dev in the scan information (correlations, map error)
   double scan_line_max_rms = 0.03;   // m, a return counts when its neighbours fit a line this well
   double scan_normal_span = 0.3;     // m, the neighbours of a return span this much (up to 15 beams each side)
@@ -63,7 +63,7 @@ struct RbpfOptions {
   // > 0: instead of the product with the ICP match, this many Gauss-Newton steps of point-to-line matching
   // (the scan's lines against the nearest occupied cell within refine_max_distance) with the odometry prior,
   // from the ICP match (refineWithOdometry); its mean and inverse Hessian make the proposal.
-  int refine_iterations = 0;
+  int refine_iterations = 5;
   double refine_max_distance = 0.2;  // m
   bool refine_from_prediction = false;  // start the refinement at the odometry prediction, not the ICP match
   // Odometry motion model (MRPT Gaussian, its defaults): xy std-dev = a1 [m/m] * trans + a2 [m/deg] * rot,

@@ -79,8 +79,8 @@ double driveRectangle(nifti_slam::RbpfSlam& slam) {
   return max_error;
 }
 
-// The defaults (MRPT's optimal proposal): 0.16 to 0.19 m worst error over seeds 0 to 3; with MRPT's own
-// grid insertion angles (exact_insertion_angles off) 0.62 to 0.94 m.
+// The defaults (the optimal proposal with odometry fusion); MRPT's own optimal proposal: 0.16 to 0.19 m worst
+// error over seeds 0 to 3; with MRPT's own grid insertion angles (exact_insertion_angles off) 0.62 to 0.94 m.
 TEST(RbpfSlam, DefaultsTrackALoopWithDriftingOdometry) {
   nifti_slam::RbpfOptions options;
   options.linear_update = 0.3;
@@ -90,8 +90,8 @@ TEST(RbpfSlam, DefaultsTrackALoopWithDriftingOdometry) {
   EXPECT_EQ(slam.bestPath().size(), slam.updates());
 }
 
-// config/sim.yaml's settings (standard proposal, upsampled scans): 0.09 to 0.12 m over seeds 0 to 3 (MRPT's
-// insertion angles: 0.14 to 0.21 m).
+// The standard proposal with upsampled scans (config/sim.yaml's settings before odometry_fusion): 0.09 to
+// 0.12 m over seeds 0 to 3 (MRPT's insertion angles: 0.14 to 0.21 m).
 TEST(RbpfSlam, TracksALoopWithDriftingOdometry) {
   nifti_slam::RbpfOptions options;
   options.particles = 30;
@@ -195,6 +195,7 @@ TEST(RbpfSlam, BeamUpsamplingClearsFreeSpaceBetweenDistantBeams) {
   // so cells on the bearing half-way between two beams stay unknown unless the scan is upsampled.
   auto unknown_between_beams = [](int upsampling) {
     nifti_slam::RbpfOptions options;
+    options.odometry_fusion = false;  // MRPT's first filter step, as the figures below were taken
     options.particles = 1;
     options.beam_upsampling = upsampling;
     nifti_slam::RbpfSlam slam(options);
@@ -231,6 +232,7 @@ TEST(RbpfSlam, InsertsBeamsAtTheirTrueAngles) {
   for (size_t i = 0; i < scan.ranges.size(); i += 10) scan.ranges[i] = 8.0f;
   auto fraction_on_target = [&scan](bool exact) {
     nifti_slam::RbpfOptions options;
+    options.odometry_fusion = false;  // MRPT's first filter step, as the figures below were taken
     options.particles = 1;
     options.exact_insertion_angles = exact;
     nifti_slam::RbpfSlam slam(options);
@@ -392,11 +394,36 @@ double corridorDrive(const nifti_slam::RbpfOptions& options) {
 }
 
 TEST(RbpfSlam, OdometryFusionHoldsOdometryAlongACorridor) {
-  nifti_slam::RbpfOptions options;
-  options.odometry_fusion = true;
+  nifti_slam::RbpfOptions options;  // the defaults: odometry fusion with the point-to-line refinement
+  ASSERT_TRUE(options.odometry_fusion);
+  const double refined = corridorDrive(options);
+  options.refine_iterations = 0;  // the ICP match fused with the scan's information
   const double fused = corridorDrive(options);
   options.odometry_fusion = false;
   const double mrpt = corridorDrive(options);
-  std::printf("along-corridor error: fused %.3f m, MRPT's proposal %.3f m\n", fused, mrpt);
-  EXPECT_LT(fused, 0.05);
+  std::printf("along-corridor error: refined %.3f m, fused ICP match %.3f m, MRPT's proposal %.3f m\n", refined,
+              fused, mrpt);
+  // Seeds 0 to 4: refined 0.016 to 0.053 m, fused ICP match 0.024 to 0.077 m.
+  EXPECT_LT(refined, 0.1);
+  EXPECT_LT(fused, 0.1);
+  EXPECT_GT(mrpt, 1.0);
+}
+
+// config/sim.yaml's settings (the optimal proposal with odometry fusion and point-to-line refinement) round the
+// room with drifting odometry.
+TEST(RbpfSlam, FusedProposalTracksALoopWithDriftingOdometry) {
+  nifti_slam::RbpfOptions options;
+  options.particles = 30;
+  options.likelihood_std_hit = 0.2;
+  options.odometry_fusion = true;
+  options.refine_iterations = 5;
+  options.scan_point_std = 0.1;
+  options.linear_update = 0.3;
+  options.angular_update = 0.2;
+  nifti_slam::RbpfSlam slam(options);
+  const double max_error = driveRectangle(slam);
+  std::printf("fused proposal, loop: worst error %.3f m, %zu proposals, %zu from odometry alone\n", max_error,
+              slam.fusedProposals(), slam.odometryFallbacks());
+  EXPECT_GT(slam.fusedProposals(), 20u * 30u);
+  EXPECT_LT(max_error, 0.15);
 }
