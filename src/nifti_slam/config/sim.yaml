@@ -7,4 +7,6 @@ refine_iterations: 5
 scan_point_std: 0.1      # m (0.05, measured before the first-scan change: office 0.107 m, tunnel 0.041 m)
 particles: 30
 likelihood_std_hit: 0.2  # m
-beam_upsampling: 1       # (8 helped the standard proposal; the fused proposal does not need it)
+beam_upsampling: 1       # the matcher gets the real beams (8: office 0.121 m, tunnel 0.045 m) ...
+insertion_upsampling: 8  # ... the grids a copy with 8 slots a beam: free space between far beams (nav_sim.test
+                         # found its goal blocked without)

@@ -209,6 +209,7 @@ std::string RbpfOptions::validate() const {
   }
   if (!(laser_std > 0.0)) err << "laser_std must be > 0; ";
   if (beam_upsampling < 1 || beam_upsampling > 16) err << "beam_upsampling must be in 1..16; ";
+  if (insertion_upsampling < 0 || insertion_upsampling > 16) err << "insertion_upsampling must be in 0..16; ";
   if (!(scan_point_std > 0.0)) err << "scan_point_std must be > 0; ";
   if (!(scan_line_max_rms > 0.0)) err << "scan_line_max_rms must be > 0; ";
   if (!(scan_normal_span > 0.0)) err << "scan_normal_span must be > 0; ";
@@ -290,6 +291,7 @@ const OptionField kOptionFields[] = {
     NIFTI_REAL(motion_min_std_yaw_deg),
     NIFTI_REAL(laser_std),
     NIFTI_INT(beam_upsampling),
+    NIFTI_INT(insertion_upsampling),
     NIFTI_REAL(scan_point_std),
     NIFTI_REAL(scan_line_max_rms),
     NIFTI_REAL(scan_normal_span),
@@ -566,7 +568,6 @@ bool RbpfSlam::addScan(const Pose2D& odometry, const LaserScan& scan, double sta
   mrpt::obs::CActionCollection actions;
   actions.insert(action);
 
-  auto obs = std::make_shared<mrpt::obs::CObservation2DRangeScan>();
   const size_t n = scan.ranges.size();
   // MRPT 2.5 is inconsistent about beam angles: points maps (ICP, likelihood field) space N beams by
   // aperture / (N - 1) from -aperture / 2, the occupancy-grid insertion by aperture / N. Uncorrected, the
@@ -576,7 +577,12 @@ bool RbpfSlam::addScan(const Pose2D& odometry, const LaserScan& scan, double sta
   // MRPT's aperture / N spacing gives the true beam angles (see insertIntoGrids). Upsampling by
   // beam_upsampling (ranges interpolated along surfaces, never across a depth jump or a no-return) only
   // densifies the scan (it used to be the way to shrink the mismatch).
-  const size_t upsampling = static_cast<size_t>(d.options.beam_upsampling);
+  auto valid = [&](size_t i) {
+    const float r = scan.ranges[i];
+    return std::isfinite(r) && r > 0.0f && r < scan.range_max;
+  };
+  auto make_observation = [&](size_t upsampling) {
+  auto obs = std::make_shared<mrpt::obs::CObservation2DRangeScan>();
   const size_t slots = upsampling * (n - 1) + 1;
   obs->aperture = static_cast<float>(scan.angle_increment * (n - 1));
   obs->rightToLeft = true;
@@ -588,10 +594,6 @@ bool RbpfSlam::addScan(const Pose2D& odometry, const LaserScan& scan, double sta
   obs->sensorPose = mrpt::poses::CPose3D(scan.sensor_pose.x, scan.sensor_pose.y, scan.sensor_height,
                                          scan.sensor_pose.yaw + centre, 0.0, 0.0);
   obs->resizeScan(slots);
-  auto valid = [&](size_t i) {
-    const float r = scan.ranges[i];
-    return std::isfinite(r) && r > 0.0f && r < scan.range_max;
-  };
   for (size_t slot = 0; slot < slots; ++slot) {
     const size_t i = slot / upsampling, step = slot % upsampling;
     float range = scan.ranges[i];
@@ -610,6 +612,13 @@ bool RbpfSlam::addScan(const Pose2D& odometry, const LaserScan& scan, double sta
     obs->setScanRange(slot, ok ? range : static_cast<float>(scan.range_max));
     obs->setScanRangeValidity(slot, ok);
   }
+  return obs;
+  };
+  const auto obs = make_observation(static_cast<size_t>(d.options.beam_upsampling));
+  // The grids may get a denser copy (insertion_upsampling: free space between far beams) than the matcher.
+  const size_t insertion = d.options.insertion_upsampling > 0 ? static_cast<size_t>(d.options.insertion_upsampling)
+                                                              : static_cast<size_t>(d.options.beam_upsampling);
+  const auto inserted = insertion == static_cast<size_t>(d.options.beam_upsampling) ? obs : make_observation(insertion);
   mrpt::obs::CSensoryFrame frame;
   frame.insert(obs);
 
@@ -639,7 +648,7 @@ bool RbpfSlam::addScan(const Pose2D& odometry, const LaserScan& scan, double sta
     }
     d.setGridInsertion(!d.options.exact_insertion_angles);
     d.set->insertObservation(frame);
-    if (d.options.exact_insertion_angles) d.insertIntoGrids(*obs);
+    if (d.options.exact_insertion_angles) d.insertIntoGrids(*inserted);
     for (auto& particle : d.set->m_particles) particle.d->mapTillNow.auxParticleFilterCleanUp();
   } catch (const std::exception& e) {
     throw std::runtime_error(std::string("MRPT rejected the update: ") + e.what());

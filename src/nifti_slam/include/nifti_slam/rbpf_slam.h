@@ -78,6 +78,9 @@ struct RbpfOptions {
   bool exact_insertion_angles = true;
   // Scan slots per beam handed to MRPT (ranges interpolated along surfaces); > 1 densifies the scan.
   int beam_upsampling = 1;
+  // Slots per beam of the copy inserted into the grids (with exact_insertion_angles); 0: beam_upsampling.
+  // More than beam_upsampling clears free space between far beams without interpolated points in the matcher.
+  int insertion_upsampling = 0;
   unsigned int seed = 0;
 
   // Empty when valid, else what is wrong.

@@ -193,11 +193,12 @@ TEST(RbpfSlam, OdometryJumpIsTakenAsNoMotion) {
 TEST(RbpfSlam, BeamUpsamplingClearsFreeSpaceBetweenDistantBeams) {
   // One scan of 1 degree beams at a 6 m arc: beyond ~4 m neighbouring rays are more than a 0.07 m cell apart,
   // so cells on the bearing half-way between two beams stay unknown unless the scan is upsampled.
-  auto unknown_between_beams = [](int upsampling) {
+  auto unknown_between_beams = [](int upsampling, int insertion_upsampling = 0) {
     nifti_slam::RbpfOptions options;
     options.odometry_fusion = false;  // MRPT's first filter step, as the figures below were taken
     options.particles = 1;
     options.beam_upsampling = upsampling;
+    options.insertion_upsampling = insertion_upsampling;
     nifti_slam::RbpfSlam slam(options);
     nifti_slam::LaserScan scan;
     scan.angle_min = -M_PI / 2;
@@ -217,6 +218,8 @@ TEST(RbpfSlam, BeamUpsamplingClearsFreeSpaceBetweenDistantBeams) {
   };
   EXPECT_GT(unknown_between_beams(1), 5);
   EXPECT_EQ(unknown_between_beams(8), 0);
+  EXPECT_EQ(unknown_between_beams(1, 8), 0);  // only the grid's copy upsampled
+  EXPECT_GT(unknown_between_beams(1, 1), 5);
 }
 
 // MRPT 2.5's grid insertion spaces beams by aperture / N, its matcher by aperture / (N - 1); the core inserts
