@@ -79,8 +79,8 @@ double driveRectangle(nifti_slam::RbpfSlam& slam) {
   return max_error;
 }
 
-// The defaults (MRPT's optimal proposal): 0.16 to 0.19 m worst error over seeds 0 to 3; with MRPT's own
-// grid insertion angles (exact_insertion_angles off) 0.62 to 0.94 m.
+// The defaults (the optimal proposal with odometry fusion); MRPT's own optimal proposal: 0.16 to 0.19 m worst
+// error over seeds 0 to 3; with MRPT's own grid insertion angles (exact_insertion_angles off) 0.62 to 0.94 m.
 TEST(RbpfSlam, DefaultsTrackALoopWithDriftingOdometry) {
   nifti_slam::RbpfOptions options;
   options.linear_update = 0.3;
@@ -90,8 +90,8 @@ TEST(RbpfSlam, DefaultsTrackALoopWithDriftingOdometry) {
   EXPECT_EQ(slam.bestPath().size(), slam.updates());
 }
 
-// config/sim.yaml's settings (standard proposal, upsampled scans): 0.09 to 0.12 m over seeds 0 to 3 (MRPT's
-// insertion angles: 0.14 to 0.21 m).
+// The standard proposal with upsampled scans (config/sim.yaml's settings before odometry_fusion): 0.09 to
+// 0.12 m over seeds 0 to 3 (MRPT's insertion angles: 0.14 to 0.21 m).
 TEST(RbpfSlam, TracksALoopWithDriftingOdometry) {
   nifti_slam::RbpfOptions options;
   options.particles = 30;
@@ -193,10 +193,12 @@ TEST(RbpfSlam, OdometryJumpIsTakenAsNoMotion) {
 TEST(RbpfSlam, BeamUpsamplingClearsFreeSpaceBetweenDistantBeams) {
   // One scan of 1 degree beams at a 6 m arc: beyond ~4 m neighbouring rays are more than a 0.07 m cell apart,
   // so cells on the bearing half-way between two beams stay unknown unless the scan is upsampled.
-  auto unknown_between_beams = [](int upsampling) {
+  auto unknown_between_beams = [](int upsampling, int insertion_upsampling = 0) {
     nifti_slam::RbpfOptions options;
+    options.odometry_fusion = false;  // MRPT's first filter step, as the figures below were taken
     options.particles = 1;
     options.beam_upsampling = upsampling;
+    options.insertion_upsampling = insertion_upsampling;
     nifti_slam::RbpfSlam slam(options);
     nifti_slam::LaserScan scan;
     scan.angle_min = -M_PI / 2;
@@ -216,6 +218,8 @@ TEST(RbpfSlam, BeamUpsamplingClearsFreeSpaceBetweenDistantBeams) {
   };
   EXPECT_GT(unknown_between_beams(1), 5);
   EXPECT_EQ(unknown_between_beams(8), 0);
+  EXPECT_EQ(unknown_between_beams(1, 8), 0);  // only the grid's copy upsampled
+  EXPECT_GT(unknown_between_beams(1, 1), 5);
 }
 
 // MRPT 2.5's grid insertion spaces beams by aperture / N, its matcher by aperture / (N - 1); the core inserts
@@ -231,6 +235,7 @@ TEST(RbpfSlam, InsertsBeamsAtTheirTrueAngles) {
   for (size_t i = 0; i < scan.ranges.size(); i += 10) scan.ranges[i] = 8.0f;
   auto fraction_on_target = [&scan](bool exact) {
     nifti_slam::RbpfOptions options;
+    options.odometry_fusion = false;  // MRPT's first filter step, as the figures below were taken
     options.particles = 1;
     options.exact_insertion_angles = exact;
     nifti_slam::RbpfSlam slam(options);
@@ -304,4 +309,124 @@ TEST(PoseAlgebra, SmoothedPoseAtSpreadsTheNextCorrection) {
 int main(int argc, char** argv) {
   testing::InitGoogleTest(&argc, argv);
   return RUN_ALL_TESTS();
+}
+
+namespace {
+
+// Range from (x, y) along `angle` inside a corridor: walls at y = -1.5 and y = 1.5, open along x (beyond range).
+double corridorRange(double x, double y, double angle) {
+  const double dy = std::sin(angle);
+  if (std::fabs(dy) < 1e-9) return std::numeric_limits<double>::infinity();
+  const double t = dy > 0 ? (1.5 - y) / dy : (-1.5 - y) / dy;
+  return t;
+}
+
+nifti_slam::LaserScan corridorScan(const Pose2D& p, std::mt19937& rng) {
+  std::normal_distribution<double> noise(0.0, 0.01);
+  nifti_slam::LaserScan scan;
+  scan.angle_min = -M_PI / 2;
+  scan.angle_increment = M_PI / 360.0;
+  scan.range_max = 30.0;
+  for (int i = 0; i <= 360; ++i) {
+    const double r = corridorRange(p.x, p.y, p.yaw + scan.angle_min + i * scan.angle_increment);
+    scan.ranges.push_back(r < scan.range_max ? static_cast<float>(r + noise(rng))
+                                             : std::numeric_limits<float>::infinity());
+  }
+  return scan;
+}
+
+double at(const std::array<double, 9>& m, int r, int c) { return m[r * 3 + c]; }
+
+}  // namespace
+
+TEST(ScanInformation, ACorridorTellsNothingAlongItARoomEverything) {
+  std::mt19937 rng(1);
+  const auto corridor = nifti_slam::scanInformation(corridorScan({0.0, 0.3, 0.0}, rng), 0.05, 0.03, 0.3);
+  EXPECT_GT(at(corridor, 1, 1), 1e5);  // across: hundreds of returns on the walls
+  EXPECT_GT(at(corridor, 2, 2), 1e5);  // yaw: long walls
+  EXPECT_LT(at(corridor, 0, 0), 1e-3 * at(corridor, 1, 1));  // along: nothing
+  // Facing a wall, the corridor runs along the robot's y axis.
+  const auto facing = nifti_slam::scanInformation(corridorScan({0.0, 0.3, M_PI / 2}, rng), 0.05, 0.03, 0.3);
+  EXPECT_GT(at(facing, 0, 0), 1e5);
+  EXPECT_LT(at(facing, 1, 1), 1e-3 * at(facing, 0, 0));
+  const auto room_scan = scanAt({2.0, 2.0, 0.4}, rng);
+  const auto room = nifti_slam::scanInformation(room_scan, 0.05, 0.03, 0.3);
+  EXPECT_GT(at(room, 0, 0), 0.1 * at(room, 1, 1));
+  EXPECT_GT(at(room, 1, 1), 0.1 * at(room, 0, 0));
+  // Twice the point std-dev: a quarter of the information.
+  const auto half = nifti_slam::scanInformation(room_scan, 0.1, 0.03, 0.3);
+  EXPECT_NEAR(at(half, 0, 0) / at(room, 0, 0), 0.25, 1e-9);
+}
+
+TEST(FuseWithOdometry, KeepsOdometryWhereTheScanIsBlind) {
+  const std::array<double, 9> odometry{1e-4, 0, 0, 0, 1e-4, 0, 0, 0, 1e-4};
+  // Blind along x, sure across and in yaw: x stays on odometry, y and yaw follow the match.
+  const std::array<double, 9> corridor{0, 0, 0, 0, 1e8, 0, 0, 0, 1e8};
+  auto fused = nifti_slam::fuseWithOdometry({0.3, 0.1, 0.02}, corridor, odometry);
+  EXPECT_NEAR(fused.mean[0], 0.0, 1e-9);
+  EXPECT_NEAR(fused.mean[1], 0.1, 1e-4);
+  EXPECT_NEAR(fused.mean[2], 0.02, 1e-4);
+  EXPECT_NEAR(fused.covariance[0], 1e-4, 1e-9);  // odometry's uncertainty along x
+  EXPECT_LT(fused.covariance[4], 1e-7);
+  // Equal information: halfway, half the variance.
+  const std::array<double, 9> equal{1e4, 0, 0, 0, 1e4, 0, 0, 0, 1e4};
+  fused = nifti_slam::fuseWithOdometry({0.2, -0.2, 0.02}, equal, odometry);
+  EXPECT_NEAR(fused.mean[0], 0.1, 1e-9);
+  EXPECT_NEAR(fused.mean[1], -0.1, 1e-9);
+  EXPECT_NEAR(fused.mean[2], 0.01, 1e-9);
+  EXPECT_NEAR(fused.covariance[8], 0.5e-4, 1e-12);
+  // No scan information at all: the odometry prediction itself.
+  fused = nifti_slam::fuseWithOdometry({0.2, -0.2, 0.02}, {}, odometry);
+  EXPECT_NEAR(fused.mean[0], 0.0, 1e-12);
+  EXPECT_NEAR(fused.covariance[0], 1e-4, 1e-12);
+}
+
+// Down a featureless corridor with exact odometry the filter must not slide along it.
+double corridorDrive(const nifti_slam::RbpfOptions& options) {
+  nifti_slam::RbpfSlam slam(options);
+  std::mt19937 rng(2);
+  Pose2D truth{0.0, 0.3, 0.0};
+  double max_along = 0.0, stamp = 0.0;
+  for (int i = 0; i < 150; ++i) {
+    truth = nifti_slam::compose(truth, {0.1, 0.0, 0.0});
+    stamp += 0.1;
+    slam.addScan({truth.x, 0.0, 0.0}, corridorScan(truth, rng), stamp);
+    max_along = std::max(max_along, std::fabs(slam.currentPose().pose.x - truth.x));
+  }
+  return max_along;
+}
+
+TEST(RbpfSlam, OdometryFusionHoldsOdometryAlongACorridor) {
+  nifti_slam::RbpfOptions options;  // the defaults: odometry fusion with the point-to-line refinement
+  ASSERT_TRUE(options.odometry_fusion);
+  const double refined = corridorDrive(options);
+  options.refine_iterations = 0;  // the ICP match fused with the scan's information
+  const double fused = corridorDrive(options);
+  options.odometry_fusion = false;
+  const double mrpt = corridorDrive(options);
+  std::printf("along-corridor error: refined %.3f m, fused ICP match %.3f m, MRPT's proposal %.3f m\n", refined,
+              fused, mrpt);
+  // Seeds 0 to 4: refined 0.016 to 0.053 m, fused ICP match 0.024 to 0.077 m.
+  EXPECT_LT(refined, 0.1);
+  EXPECT_LT(fused, 0.1);
+  EXPECT_GT(mrpt, 1.0);
+}
+
+// config/sim.yaml's settings (the optimal proposal with odometry fusion and point-to-line refinement) round the
+// room with drifting odometry.
+TEST(RbpfSlam, FusedProposalTracksALoopWithDriftingOdometry) {
+  nifti_slam::RbpfOptions options;
+  options.particles = 30;
+  options.likelihood_std_hit = 0.2;
+  options.odometry_fusion = true;
+  options.refine_iterations = 5;
+  options.scan_point_std = 0.1;
+  options.linear_update = 0.3;
+  options.angular_update = 0.2;
+  nifti_slam::RbpfSlam slam(options);
+  const double max_error = driveRectangle(slam);
+  std::printf("fused proposal, loop: worst error %.3f m, %zu proposals, %zu from odometry alone\n", max_error,
+              slam.fusedProposals(), slam.odometryFallbacks());
+  EXPECT_GT(slam.fusedProposals(), 20u * 30u);
+  EXPECT_LT(max_error, 0.15);
 }
