@@ -7,4 +7,5 @@ min_free_fraction: 0.5
 obs_threshold: 4.0       # m^2 of changed free nodes before re-segmenting (Liu et al.'s Obs_t)
 k_mode: hierarchical     # fixed | eigengap | hierarchical
 recluster: window        # re-cluster the changed part (window_radius), keep moved borders (stick_share); see the README
+merge_hysteresis: 0.15   # two regions of the last output merge only across a passage 15 % wider than the merge criteria ask
 sticky_ids: false

@@ -75,6 +75,13 @@ class SegmentationParams:
     only new nodes follow the new clusters (see switch_share): ids change far less (1.6% of nodes per
     update instead of 13% on a growing disc) but early, badly placed borders stay. False: every
     re-clustered node takes the id of its new cluster (ids matched by maximum overlap)."""
+    merge_hysteresis: float = 0.15
+    """IncrementalSegmenter: two touching pieces that mostly belonged to two different regions at the
+    last output merge only when the passage between them passes the merge criteria (merge_ratio,
+    local_merge_ratio) by this margin, i.e. is (1 + merge_hysteresis) times as wide as they ask: a
+    border near the threshold does not come and go as more of the map is seen (on a growing ipa map a
+    ring corridor's pieces merged, split and merged again). Pieces of one old region, and new space,
+    use the plain criteria. 0 disables."""
     stick_share: float = 1.0
     """IncrementalSegmenter: after re-clustering, a group of nodes of an old region that landed in
     another cluster returns to its old region when it touches it and is at most this share of its
@@ -116,6 +123,7 @@ class SegmentationParams:
             (self.obs_threshold >= 0, "obs_threshold must be >= 0"),
             (self.recluster in ("affected", "all", "window"), "recluster must be 'window', 'affected' or 'all'"),
             (self.window_radius > 0, "window_radius must be > 0"),
+            (self.merge_hysteresis >= 0, "merge_hysteresis must be >= 0"),
             (0 <= self.stick_share <= 1, "stick_share must be in [0, 1]"),
             (self.stick_tolerance >= 0, "stick_tolerance must be >= 0"),
             (0 <= self.switch_share <= 1, "switch_share must be in [0, 1]"),

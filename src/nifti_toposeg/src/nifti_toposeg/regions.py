@@ -170,14 +170,16 @@ def local_width(graph, hops):
 
 
 def merge_wide_passages(labels, graph, ratio, mutable_label, fixed_label=None, local_ratio=0.0, local_hops=1,
-                        fixed_merge=False):
+                        fixed_merge=False, origin=None, hysteresis=0.0):
     """Greedily merge touching regions across passages that do not separate them. passage = 2 * the
     largest bottleneck clearance of a graph edge across the border (m). Two criteria, either merges:
     global, passage >= ratio * the smaller minor-axis width of the two regions (a room cut in two);
     local, passage >= local_ratio * the widest free-space diameter found within local_hops edges of
     the border (no narrowing at the border: a corridor or a hall cut in pieces, whatever its shape).
     Pairs need a mutable label; two fixed labels merge only when fixed_merge. Best-scoring pair first.
-    Returns compact labels."""
+    origin: optional (old id, node count) per label (label_origin; id 0 = mostly new nodes): two labels
+    of different old ids merge only when a criterion holds with the passage divided by
+    1 + hysteresis. Returns compact labels."""
     if (ratio <= 0 and local_ratio <= 0) or len(labels) == 0:
         return labels
     m = labels.max() + 1
@@ -224,6 +226,10 @@ def merge_wide_passages(labels, graph, ratio, mutable_label, fixed_label=None, l
         return float(np.sqrt(max(12.0 * lam, 0.0) + s * s))
 
     widths = [width(mom[a]) for a in range(m)]
+    if origin is None or hysteresis <= 0:
+        origin_id, origin_n = np.zeros(m, dtype=np.int64), np.zeros(m)
+    else:
+        origin_id, origin_n = np.asarray(origin[0]).copy(), np.asarray(origin[1], dtype=np.float64).copy()
     owner = np.arange(m)
     version = np.zeros(m, dtype=np.int64)
     def score(a, b):
@@ -233,6 +239,8 @@ def merge_wide_passages(labels, graph, ratio, mutable_label, fixed_label=None, l
         value = length / min(widths[a], widths[b]) / ratio if ratio > 0 else 0.0
         if local_ratio > 0 and space > 0:
             value = max(value, length / space / local_ratio)
+        if origin_id[a] > 0 and origin_id[b] > 0 and origin_id[a] != origin_id[b]:
+            value /= 1.0 + hysteresis  # two regions of the last output: only a clearly wide passage
         return value
 
     # Best pair first from a heap; entries of regions changed since they were pushed are stale.
@@ -254,6 +262,10 @@ def merge_wide_passages(labels, graph, ratio, mutable_label, fixed_label=None, l
         mom[a] += mom[b]
         widths[a] = width(mom[a])
         mutable[a] = mutable[a] or mutable[b]
+        if origin_id[a] == origin_id[b]:
+            origin_n[a] += origin_n[b]
+        elif origin_n[b] > origin_n[a]:
+            origin_id[a], origin_n[a] = origin_id[b], origin_n[b]
         fixed[a] = fixed[a] or fixed[b]
         for q, v in neighbours[b].items():
             if q == a:

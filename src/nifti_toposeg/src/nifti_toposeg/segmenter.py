@@ -98,11 +98,64 @@ def stick_to_previous(labels, prev, mutable, graph, share, tolerance=0.1):
     return compact(out)
 
 
+def whole_regions(prev, mutable):
+    """The mutable nodes of a windowed update, grown by every old region of which at least half of the
+    nodes are mutable: such a region is re-clustered whole, since a remnant left outside the window
+    would stay a region of its own beside its re-clustered bulk (and once kept the region's id while
+    the bulk got a new one). prev: id per node at the last output (0 = new)."""
+    total = np.bincount(prev)
+    inside = np.bincount(prev[mutable], minlength=len(total))
+    whole = 2 * inside >= total
+    whole[0] = False
+    return mutable | whole[prev]
+
+
+def label_origin(labels, prev):
+    """Per label 0..m-1: the region of the last output most of its already labelled nodes come from
+    (0 when fewer than half of its nodes were labelled before) and how many of its nodes come from it."""
+    m = labels.max() + 1 if len(labels) else 0
+    origin_id = np.zeros(m, dtype=np.int64)
+    origin_n = np.zeros(m)
+    seen = prev > 0
+    if m == 0 or not seen.any():
+        return origin_id, origin_n
+    ids, col = np.unique(prev[seen], return_inverse=True)
+    key, count = np.unique(labels[seen] * len(ids) + col, return_counts=True)
+    lab, which = np.divmod(key, len(ids))
+    order = np.lexsort((-count, lab))
+    first = np.r_[True, lab[order][1:] != lab[order][:-1]]
+    best = order[first]
+    size = np.bincount(labels, minlength=m)
+    keep = 2 * count[best] >= size[lab[best]]
+    origin_id[lab[best][keep]] = ids[which[best][keep]]
+    origin_n[lab[best][keep]] = count[best][keep]
+    return origin_id, origin_n
+
+
+def match_ids(labels, prev, m):
+    """Old id of each label 0..m-1 (0 = none): the assignment of the ids of the last output to labels
+    that keeps the most already labelled nodes on their id (Hungarian on the overlap; every old node
+    counts, re-clustered or not, so that a part left outside the window competes for its region's id
+    like any other part). prev: id of each node at the last output (0 = new node)."""
+    label_ids = np.zeros(m, dtype=np.int64)
+    seen = prev > 0
+    if m == 0 or not seen.any():
+        return label_ids
+    ids, col = np.unique(prev[seen], return_inverse=True)
+    overlap = np.zeros((m, len(ids)))
+    np.add.at(overlap, (labels[seen], col), 1)
+    ri, ci = linear_sum_assignment(-overlap)
+    good = overlap[ri, ci] > 0
+    label_ids[ri[good]] = ids[ci[good]]
+    return label_ids
+
+
 def cluster_mutable(ctx, base_labels, mutable, prev=None):
     """Labels over all free nodes: nodes not mutable keep base_labels (>= 0); mutable nodes are
     re-clustered, cleaned, refined and merged (with prev, the ids at the last output, old borders
-    that moved only a little are kept: stick_to_previous). Returns (labels 0..m-1, fixed_label bool
-    per label telling which labels hold non-mutable nodes)."""
+    that moved only a little are kept: stick_to_previous, and pieces of two old regions merge only
+    across a clearly wide passage: merge_hysteresis). Returns (labels 0..m-1, fixed_label bool per
+    label telling which labels hold non-mutable nodes)."""
     g, p = ctx.graph, ctx.params
     n = g.n
     labels = np.full(n, -1, dtype=np.int64)
@@ -137,7 +190,9 @@ def cluster_mutable(ctx, base_labels, mutable, prev=None):
         mutable_label = np.zeros(len(flags), dtype=bool)
         mutable_label[labels[mutable]] = True
         hops = int(math.ceil(p.local_merge_radius / p.edge_radius - 1e-9))
-        labels = merge_wide_passages(labels, g, p.merge_ratio, mutable_label, flags, p.local_merge_ratio, hops)
+        origin = label_origin(labels, prev) if prev is not None and p.merge_hysteresis > 0 else None
+        labels = merge_wide_passages(labels, g, p.merge_ratio, mutable_label, flags, p.local_merge_ratio, hops,
+                                     origin=origin, hysteresis=p.merge_hysteresis)
         labels = absorb_small(labels, g.weights, free_area, p.min_region_area, frozen=fixed_flags(labels))
     return labels, fixed_flags(labels) if n else np.zeros(0, bool)
 
@@ -425,29 +480,10 @@ class IncrementalSegmenter:
                 mutable = (prev == 0) | (mutable & np.isfinite(dist))
             else:
                 mutable = prev == 0
-        labels, fixed_label = cluster_mutable(ctx, prev, mutable, prev)
+            mutable = whole_regions(prev, mutable)
+        labels, _ = cluster_mutable(ctx, prev, mutable, prev)
         m = labels.max() + 1 if g.n else 0
-        label_ids = np.zeros(m, dtype=np.int64)
-        taken = set()
-        for lab in np.nonzero(fixed_label)[0]:
-            kept = prev[(labels == lab) & ~mutable]
-            ident = int(np.bincount(kept).argmax())
-            label_ids[lab] = ident
-            taken.add(ident)
-        free_labels = [lab for lab in range(m) if not fixed_label[lab]]
-        old = sorted(i for i in affected_ids if i not in taken)
-        if free_labels and old:
-            col = {ident: k for k, ident in enumerate(old)}
-            overlap = np.zeros((len(free_labels), len(old)))
-            row = {lab: k for k, lab in enumerate(free_labels)}
-            sel = mutable & np.isin(prev, old)
-            for lab, ident in zip(labels[sel].tolist(), prev[sel].tolist()):
-                if lab in row:
-                    overlap[row[lab], col[ident]] += 1
-            ri, ci = linear_sum_assignment(-overlap)
-            for a, b in zip(ri, ci):
-                if overlap[a, b] > 0:
-                    label_ids[free_labels[a]] = old[b]
+        label_ids = match_ids(labels, prev, m)
         if p.sticky_ids:
             node_ids = sticky_node_ids(labels, label_ids, prev, p.switch_share, p.switch_budget)
         else:

@@ -37,15 +37,22 @@ def smallest_eigenpairs(W, k, laplacian="sym"):
             vals, vecs = la.eigh(L, subset_by_index=[0, k - 1])
         else:
             vals, vecs = la.eigh(np.diag(d) - dense, np.diag(d), subset_by_index=[0, k - 1])
-    elif laplacian == "sym":
+        order = np.argsort(vals)
+        return vals[order], vecs[:, order]
+    # ARPACK draws its default starting vector from a generator whose state persists between calls:
+    # results (to EIG_TOL, and so the k-means clusters) would depend on what was solved before, e.g.
+    # which map a benchmark segmented first. A fixed starting vector makes every call reproducible.
+    v0 = np.random.RandomState(0).uniform(-1.0, 1.0, n)
+    if laplacian == "sym":
         dis = sp.diags(1.0 / np.sqrt(d))
         L = (sp.identity(n, format="csc") - dis @ W @ dis).tocsc()
-        vals, vecs = sla.eigsh(L, k=k, sigma=SHIFT, which="LM", tol=EIG_TOL,
+        vals, vecs = sla.eigsh(L, k=k, sigma=SHIFT, which="LM", tol=EIG_TOL, v0=v0,
                                OPinv=shift_inverse(L - SHIFT * sp.identity(n, format="csc")))
     else:
         L = (sp.diags(d) - W).tocsc()
         M = sp.diags(d).tocsc()
-        vals, vecs = sla.eigsh(L, k=k, M=M, sigma=SHIFT, which="LM", tol=EIG_TOL, OPinv=shift_inverse(L - SHIFT * M))
+        vals, vecs = sla.eigsh(L, k=k, M=M, sigma=SHIFT, which="LM", tol=EIG_TOL, v0=v0,
+                               OPinv=shift_inverse(L - SHIFT * M))
     order = np.argsort(vals)
     return vals[order], vecs[:, order]
 

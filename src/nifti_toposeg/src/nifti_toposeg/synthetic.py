@@ -83,3 +83,32 @@ def reveal_disc(grid, centre_rc, radius_cells):
     out = np.full(grid.shape, UNKNOWN, dtype=np.int8)
     out[seen] = grid[seen]
     return out
+
+
+def scan_seen(grid, centre_rc, range_cells, beams=720):
+    """bool mask of the cells a 360 degree laser at centre_rc (row, col) sees in grid: along each of
+    beams rays, every cell up to and including the first one that is not free (value outside
+    0..49, unknown included), at most range_cells away."""
+    seen = np.zeros(grid.shape, dtype=bool)
+    r0, c0 = float(centre_rc[0]), float(centre_rc[1])
+    angles = np.linspace(0.0, 2.0 * np.pi, beams, endpoint=False)
+    t = np.arange(0.0, float(range_cells) + 0.5, 0.5)
+    rows = np.rint(r0 + np.sin(angles)[:, None] * t[None, :]).astype(np.int64)
+    cols = np.rint(c0 + np.cos(angles)[:, None] * t[None, :]).astype(np.int64)
+    inside = (rows >= 0) & (rows < grid.shape[0]) & (cols >= 0) & (cols < grid.shape[1])
+    value = np.where(inside, grid[np.clip(rows, 0, grid.shape[0] - 1), np.clip(cols, 0, grid.shape[1] - 1)], 100)
+    blocked = (value < 0) | (value >= 50)
+    # Samples up to the first blocked one (inclusive) are seen.
+    first = np.where(blocked.any(axis=1), blocked.argmax(axis=1), blocked.shape[1] - 1)
+    keep = (np.arange(blocked.shape[1])[None, :] <= first[:, None]) & inside
+    seen[rows[keep], cols[keep]] = True
+    return seen
+
+
+def reveal_scans(grid, known, centre_rc, range_cells, beams=720):
+    """Copy of known (UNKNOWN where not seen yet) with the cells of a laser scan of grid from
+    centre_rc added: a map built by a robot that scanned at each of its poses."""
+    seen = scan_seen(grid, centre_rc, range_cells, beams)
+    out = known.copy()
+    out[seen] = grid[seen]
+    return out
