@@ -37,16 +37,24 @@ double roomRange(double x, double y, double angle) {
   return best;
 }
 
-nifti_slam::LaserScan scanAt(const Pose2D& p, std::mt19937& rng) {
+// A noisy 180 degree scan of `beams` + 1 beams from p; ranges beyond range_max are no-returns (inf).
+template <typename RangeFn>
+nifti_slam::LaserScan simulatedScan(RangeFn range, const Pose2D& p, int beams, std::mt19937& rng) {
   std::normal_distribution<double> noise(0.0, 0.01);
   nifti_slam::LaserScan scan;
   scan.angle_min = -M_PI / 2;
-  scan.angle_increment = M_PI / 180.0;
+  scan.angle_increment = M_PI / beams;
   scan.range_max = 30.0;
-  for (int i = 0; i <= 180; ++i) {
-    scan.ranges.push_back(static_cast<float>(roomRange(p.x, p.y, p.yaw + scan.angle_min + i * scan.angle_increment) +
-                                             noise(rng)));
+  for (int i = 0; i <= beams; ++i) {
+    const double r = range(p.x, p.y, p.yaw + scan.angle_min + i * scan.angle_increment);
+    scan.ranges.push_back(r < scan.range_max ? static_cast<float>(r + noise(rng))
+                                             : std::numeric_limits<float>::infinity());
   }
+  return scan;
+}
+
+nifti_slam::LaserScan scanAt(const Pose2D& p, std::mt19937& rng) {
+  auto scan = simulatedScan(roomRange, p, 180, rng);
   scan.ranges[10] = std::numeric_limits<float>::quiet_NaN();  // a bad beam is a no-return, nothing more
   return scan;
 }
@@ -322,17 +330,7 @@ double corridorRange(double x, double y, double angle) {
 }
 
 nifti_slam::LaserScan corridorScan(const Pose2D& p, std::mt19937& rng) {
-  std::normal_distribution<double> noise(0.0, 0.01);
-  nifti_slam::LaserScan scan;
-  scan.angle_min = -M_PI / 2;
-  scan.angle_increment = M_PI / 360.0;
-  scan.range_max = 30.0;
-  for (int i = 0; i <= 360; ++i) {
-    const double r = corridorRange(p.x, p.y, p.yaw + scan.angle_min + i * scan.angle_increment);
-    scan.ranges.push_back(r < scan.range_max ? static_cast<float>(r + noise(rng))
-                                             : std::numeric_limits<float>::infinity());
-  }
-  return scan;
+  return simulatedScan(corridorRange, p, 360, rng);
 }
 
 double at(const std::array<double, 9>& m, int r, int c) { return m[r * 3 + c]; }
