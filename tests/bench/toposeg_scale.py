@@ -51,7 +51,7 @@ sys.path.insert(0, str(ROOT / "src" / "nifti_toposeg" / "src"))
 from nifti_toposeg import IncrementalSegmenter, SegmentationParams, segment  # noqa: E402
 from nifti_toposeg.baselines import dense_spectral_labels  # noqa: E402
 from nifti_toposeg.mapimage import load_map_image  # noqa: E402
-from nifti_toposeg.metrics import ground_truth_rooms, precision_recall  # noqa: E402
+from nifti_toposeg.metrics import ground_truth_rooms, id_changes, precision_recall  # noqa: E402
 from nifti_toposeg.segmenter import MapContext  # noqa: E402
 from nifti_toposeg.synthetic import UNKNOWN, office_block, reveal_disc, scan_seen  # noqa: E402
 
@@ -134,14 +134,6 @@ def consistency(name, step, params):
     final = precision_recall(np.flipud(out.labels), gt)
     oneoff = precision_recall(np.flipud(segment(grid, RES, (0.0, 0.0), params).labels), gt)
     return fractions, times, final, oneoff
-
-
-def id_changes(prev, cur):
-    """Fraction of the nodes labelled in both node-id grids (prev may be smaller) whose id differs;
-    None when no node is labelled in both."""
-    cur = cur[:prev.shape[0], :prev.shape[1]]
-    both = (prev > 0) & (cur > 0)
-    return float(np.mean(prev[both] != cur[both])) if both.any() else None
 
 
 def lattice_graph(mask):

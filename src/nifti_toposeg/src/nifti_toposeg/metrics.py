@@ -42,3 +42,11 @@ def precision_recall(segments, rooms):
     out["recall_micro"] = float(np.mean(best_for_gt / gt_size)) if ng else 0.0
     out["recall_macro"] = float(best_for_gt.sum() / gt_size.sum()) if ng else 0.0
     return out
+
+
+def id_changes(prev, cur):
+    """Fraction of the nodes labelled in both node-id grids (prev may be smaller: the map grew) whose id
+    differs; None when no node is labelled in both."""
+    cur = cur[:prev.shape[0], :prev.shape[1]]
+    both = (prev > 0) & (cur > 0)
+    return float(np.mean(prev[both] != cur[both])) if both.any() else None

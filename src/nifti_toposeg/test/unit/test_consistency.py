@@ -7,6 +7,7 @@ import scipy.sparse as sp
 import scipy.sparse.linalg as sla
 
 from nifti_toposeg import IncrementalSegmenter, SegmentationParams, segment
+from nifti_toposeg.metrics import id_changes
 from nifti_toposeg.regions import merge_wide_passages
 from nifti_toposeg.segmenter import MapContext, label_origin, match_ids, whole_regions
 from nifti_toposeg.spectral import DENSE_MAX, smallest_eigenpairs
@@ -101,11 +102,9 @@ def test_hysteresis_keeps_a_growing_office_block_consistent_and_ends_like_a_one_
         prev, fr = None, []
         for radius_m in np.arange(2.0, 30.0, 2.0):
             out = inc.update(reveal_disc(full, start, radius_m / RES), RES)
-            cur = out.node_labels
             if prev is not None and out.changed:
-                both = (prev > 0) & (cur > 0)
-                fr.append(float(np.mean(prev[both] != cur[both])))
-            prev = cur
+                fr.append(id_changes(prev, out.node_labels))
+            prev = out.node_labels
         fractions[h] = np.mean(fr)
         once = segment(reveal_disc(full, start, 28.0 / RES), RES)
         assert abs(len(out.regions) - len(once.regions)) <= 1

@@ -3,6 +3,7 @@ caches of the incremental segmenter."""
 import numpy as np
 
 from nifti_toposeg import IncrementalSegmenter, SegmentationParams, segment
+from nifti_toposeg.metrics import id_changes
 from nifti_toposeg.segmenter import MapContext, stick_to_previous
 from nifti_toposeg.synthetic import UNKNOWN, Canvas, corridor_with_rooms, office_block, reveal_disc, two_rooms
 
@@ -128,11 +129,9 @@ def test_growing_map_changes_few_ids_and_ends_like_a_one_off_segmentation():
     prev, fractions = None, []
     for radius_m in np.arange(2.0, 30.0, 2.0):
         out = inc.update(reveal_disc(full, start, radius_m / RES), RES)
-        cur = out.node_labels
         if prev is not None and out.changed:
-            both = (prev > 0) & (cur > 0)
-            fractions.append(float(np.mean(prev[both] != cur[both])))
-        prev = cur
+            fractions.append(id_changes(prev, out.node_labels))
+        prev = out.node_labels
     once = segment(reveal_disc(full, start, 28.0 / RES), RES)
     assert np.mean(fractions) < 0.08
     assert abs(len(out.regions) - len(once.regions)) <= 1
