@@ -1,5 +1,6 @@
 """The segmentation pipeline: one-off segment() and the IncrementalSegmenter (Liu, Colas & Siegwart
 2011) that keeps region ids stable while the map grows."""
+import dataclasses
 import math
 
 import numpy as np
@@ -452,8 +453,8 @@ class IncrementalSegmenter:
         changed_free = upd & (ctx.nodes.free | self._was_free(ctx))
         new_area = float(np.count_nonzero(changed_free)) * g.node_area
         if self._last is not None and new_area < p.obs_threshold:
-            self._last.changed = False
-            return self._last
+            # A copy flagged unchanged: a result handed out before keeps its own flag.
+            return dataclasses.replace(self._last, changed=False)
         prev = self._previous_ids(ctx)
         upd_free = upd[g.rc[:, 0], g.rc[:, 1]] if g.n else np.zeros(0, bool)
         # Regions touched by the change: holding an updated node or next to one; also regions that

@@ -79,6 +79,15 @@ def test_room_seen_through_a_door_becomes_whole():
     assert len(out.regions) == 2
 
 
+def test_unchanged_update_returns_the_last_result_flagged_without_touching_it():
+    full = two_rooms()
+    inc = IncrementalSegmenter(SegmentationParams())
+    first = inc.update(full, RES)
+    again = inc.update(full, RES)  # nothing new: below obs_threshold
+    assert first.changed and not again.changed
+    assert again.revision == first.revision and np.array_equal(again.labels, first.labels)
+
+
 def test_window_keeps_far_regions_and_their_ids():
     full = office_block(2, 6)
     cols = 6
