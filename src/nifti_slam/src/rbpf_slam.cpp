@@ -110,21 +110,36 @@ std::vector<ScanLine> scanLines(const LaserScan& scan, double line_max_rms, doub
 namespace {
 // d(n . (p + t + yaw x p)) / d(t, yaw) for a small motion of base_link (n, p in base_link).
 Eigen::Vector3d lineJacobian(const ScanLine& l) { return {l.nx, l.ny, l.ny * l.x - l.nx * l.y}; }
+
+std::array<double, 9> rowMajor(const Eigen::Matrix3d& m) {
+  std::array<double, 9> out;
+  for (int r = 0; r < 3; ++r) {
+    for (int c = 0; c < 3; ++c) out[r * 3 + c] = m(r, c);
+  }
+  return out;
+}
+
+// A Gaussian with the covariance made exactly symmetric.
+Gaussian3 gaussian(const Eigen::Vector3d& mean, const Eigen::Matrix3d& covariance) {
+  Gaussian3 out;
+  out.mean = {mean(0), mean(1), mean(2)};
+  out.covariance = rowMajor(0.5 * (covariance + covariance.transpose()));
+  return out;
+}
 }  // namespace
 
-std::array<double, 9> scanInformation(const LaserScan& scan, double point_std, double line_max_rms,
-                                      double normal_span) {
+std::array<double, 9> scanInformation(const std::vector<ScanLine>& lines, double point_std) {
   Eigen::Matrix3d info = Eigen::Matrix3d::Zero();
-  for (const auto& l : scanLines(scan, line_max_rms, normal_span)) {
+  for (const auto& l : lines) {
     const Eigen::Vector3d jac = lineJacobian(l);
     info += jac * jac.transpose();
   }
-  info /= point_std * point_std;
-  std::array<double, 9> out;
-  for (int r = 0; r < 3; ++r) {
-    for (int c = 0; c < 3; ++c) out[r * 3 + c] = info(r, c);
-  }
-  return out;
+  return rowMajor(info / (point_std * point_std));
+}
+
+std::array<double, 9> scanInformation(const LaserScan& scan, double point_std, double line_max_rms,
+                                      double normal_span) {
+  return scanInformation(scanLines(scan, line_max_rms, normal_span), point_std);
 }
 
 Gaussian3 refineWithOdometry(const std::vector<ScanLine>& lines, const NearestOccupied& nearest,
@@ -157,19 +172,10 @@ Gaussian3 refineWithOdometry(const std::vector<ScanLine>& lines, const NearestOc
     if (it == iterations) break;  // the last pass only gives the information at the final pose
     const Eigen::Vector3d step = -total.ldlt().solve(g + prior * ev);
     pose = compose(pose, {step(0), step(1), step(2)});
-    if (step.head<2>().norm() < 1e-5 && std::fabs(step(2)) < 1e-6) {
-      total = h + prior;
-      break;
-    }
+    if (step.head<2>().norm() < 1e-5 && std::fabs(step(2)) < 1e-6) break;
   }
   const Pose2D e = compose(inverse(predicted), pose);
-  const Eigen::Matrix3d cov = total.inverse();
-  Gaussian3 out;
-  out.mean = {e.x, e.y, e.yaw};
-  for (int r = 0; r < 3; ++r) {
-    for (int k = 0; k < 3; ++k) out.covariance[r * 3 + k] = 0.5 * (cov(r, k) + cov(k, r));
-  }
-  return out;
+  return gaussian({e.x, e.y, e.yaw}, total.inverse());
 }
 
 Gaussian3 fuseWithOdometry(const std::array<double, 3>& match, const std::array<double, 9>& information,
@@ -177,15 +183,8 @@ Gaussian3 fuseWithOdometry(const std::array<double, 3>& match, const std::array<
   const Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>> h(information.data());
   const Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>> c(odometry_covariance.data());
   const Eigen::Vector3d m(match[0], match[1], match[2]);
-  const Eigen::Matrix3d total = h + c.inverse();
-  const Eigen::Matrix3d covariance = total.inverse();
-  const Eigen::Vector3d mean = covariance * (h * m);
-  Gaussian3 out;
-  for (int r = 0; r < 3; ++r) {
-    out.mean[r] = mean(r);
-    for (int k = 0; k < 3; ++k) out.covariance[r * 3 + k] = 0.5 * (covariance(r, k) + covariance(k, r));
-  }
-  return out;
+  const Eigen::Matrix3d covariance = (h + c.inverse()).inverse();
+  return gaussian(covariance * (h * m), covariance);
 }
 
 std::string RbpfOptions::validate() const {
@@ -386,9 +385,9 @@ struct RbpfSlam::Impl {
   }
 
   // The optimal proposal with odometry fusion (see RbpfOptions::odometry_fusion), then MRPT's normalisation and
-  // resampling as CParticleFilter::executeOn does them. `information` is scanInformation of the scan.
+  // resampling as CParticleFilter::executeOn does them. `lines`: scanLines of the scan.
   void fusedProposalStep(const mrpt::obs::CActionRobotMovement2D& action, const mrpt::obs::CSensoryFrame& frame,
-                         const std::array<double, 9>& information, const std::vector<ScanLine>& lines) {
+                         const std::vector<ScanLine>& lines) {
     const auto& pf = construction.PF_options;
     mrpt::slam::CICP icp(construction.predictionOptions.icp_params);
     icp.options.skip_cov_calculation = true;  // the fusion uses the scan's information instead
@@ -409,10 +408,10 @@ struct RbpfSlam::Impl {
       for (int c = 0; c < 3; ++c) cov_prediction(r, c) = odo_cov(r, c);
     }
     cov_prediction = rot * cov_prediction * rot.transpose();
-    std::array<double, 9> odometry_covariance;
-    for (int r = 0; r < 3; ++r) {
-      for (int c = 0; c < 3; ++c) odometry_covariance[r * 3 + c] = cov_prediction(r, c);
-    }
+    const std::array<double, 9> odometry_covariance = rowMajor(cov_prediction);
+    // The match's information, for the fusion without refinement (which weighs the lines itself).
+    const std::array<double, 9> information =
+        options.refine_iterations > 0 ? std::array<double, 9>{} : scanInformation(lines, options.scan_point_std);
     const std::array<double, 9> no_information{};
     std::normal_distribution<double> normal(0.0, 1.0);
     for (size_t i = 0; i < set->m_particles.size(); ++i) {
@@ -636,10 +635,7 @@ bool RbpfSlam::addScan(const Pose2D& odometry, const LaserScan& scan, double sta
         particle.d->robotPath.push_back(mrpt::poses::CPose3D(last + step).asTPose());
       }
     } else if (fusion) {
-      d.fusedProposalStep(action, frame,
-                          scanInformation(scan, d.options.scan_point_std, d.options.scan_line_max_rms,
-                                          d.options.scan_normal_span),
-                          scanLines(scan, d.options.scan_line_max_rms, d.options.scan_normal_span));
+      d.fusedProposalStep(action, frame, scanLines(scan, d.options.scan_line_max_rms, d.options.scan_normal_span));
     } else {  // MRPT's filter step (its first one leaves the particles where they are)
       mrpt::bayes::CParticleFilter filter;
       filter.m_options = d.construction.PF_options;

@@ -117,6 +117,8 @@ struct ScanLine {
 };
 // The returns of `scan` whose neighbours lie on a line (see scanInformation), with the lines' normals.
 std::vector<ScanLine> scanLines(const LaserScan& scan, double line_max_rms, double normal_span);
+// scanInformation of lines already found by scanLines.
+std::array<double, 9> scanInformation(const std::vector<ScanLine>& lines, double point_std);
 
 struct Gaussian3 {
   std::array<double, 3> mean{};        // x, y, yaw
