@@ -53,14 +53,9 @@ def stick_to_previous(labels, prev, mutable, graph, share, tolerance=0.1):
     if share <= 0 or not old.any():
         return labels
     m = labels.max() + 1
-    seen = prev > 0
-    ids, col_all = np.unique(prev[seen], return_inverse=True)
-    overlap = np.zeros((m, len(ids)))
-    np.add.at(overlap, (labels[seen], col_all), 1)
-    ri, ci = linear_sum_assignment(-overlap)
+    ids, ri, ci = overlap_assignment(labels, prev, m)
     home = np.full(len(ids), -1, dtype=np.int64)
-    good = overlap[ri, ci] > 0
-    home[ci[good]] = ri[good]
+    home[ci] = ri
     idx = np.nonzero(old)[0]
     col = np.searchsorted(ids, prev[idx])
     target = home[col]
@@ -139,16 +134,24 @@ def match_ids(labels, prev, m):
     counts, re-clustered or not, so that a part left outside the window competes for its region's id
     like any other part). prev: id of each node at the last output (0 = new node)."""
     label_ids = np.zeros(m, dtype=np.int64)
-    seen = prev > 0
-    if m == 0 or not seen.any():
+    if m == 0 or not (prev > 0).any():
         return label_ids
+    ids, ri, ci = overlap_assignment(labels, prev, m)
+    label_ids[ri] = ids[ci]
+    return label_ids
+
+
+def overlap_assignment(labels, prev, m):
+    """The one-to-one assignment of the ids of the last output (prev > 0) to labels 0..m-1 that keeps the
+    most already labelled nodes together (Hungarian on the overlap): (old ids, label of each pair, index
+    into the old ids of each pair), only pairs that share nodes."""
+    seen = prev > 0
     ids, col = np.unique(prev[seen], return_inverse=True)
     overlap = np.zeros((m, len(ids)))
     np.add.at(overlap, (labels[seen], col), 1)
     ri, ci = linear_sum_assignment(-overlap)
     good = overlap[ri, ci] > 0
-    label_ids[ri[good]] = ids[ci[good]]
-    return label_ids
+    return ids, ri[good], ci[good]
 
 
 def cluster_mutable(ctx, base_labels, mutable, prev=None):
