@@ -301,6 +301,14 @@ const OptionField kOptionFields[] = {
 #undef NIFTI_REAL
 #undef NIFTI_INT
 
+// On/off options: any non-zero value sets them.
+const std::pair<const char*, bool RbpfOptions::*> kFlagFields[] = {
+    {"no_return_as_free", &RbpfOptions::no_return_as_free},
+    {"exact_insertion_angles", &RbpfOptions::exact_insertion_angles},
+    {"odometry_fusion", &RbpfOptions::odometry_fusion},
+    {"refine_from_prediction", &RbpfOptions::refine_from_prediction},
+};
+
 }  // namespace
 
 std::vector<std::pair<std::string, double>> optionValues(const RbpfOptions& options) {
@@ -309,30 +317,16 @@ std::vector<std::pair<std::string, double>> optionValues(const RbpfOptions& opti
   for (const auto& f : kOptionFields) {
     out.emplace_back(f.name, f.real ? *f.real(copy) : static_cast<double>(*f.integer(copy)));
   }
-  out.emplace_back("no_return_as_free", options.no_return_as_free ? 1.0 : 0.0);
-  out.emplace_back("exact_insertion_angles", options.exact_insertion_angles ? 1.0 : 0.0);
-  out.emplace_back("odometry_fusion", options.odometry_fusion ? 1.0 : 0.0);
-  out.emplace_back("refine_from_prediction", options.refine_from_prediction ? 1.0 : 0.0);
+  for (const auto& [name, flag] : kFlagFields) out.emplace_back(name, options.*flag ? 1.0 : 0.0);
   out.emplace_back("seed", options.seed);
   return out;
 }
 
 std::string setOption(RbpfOptions& options, const std::string& name, double value) {
   if (!std::isfinite(value)) return name + ": value must be finite";
-  if (name == "no_return_as_free") {
-    options.no_return_as_free = value != 0.0;
-    return {};
-  }
-  if (name == "exact_insertion_angles") {
-    options.exact_insertion_angles = value != 0.0;
-    return {};
-  }
-  if (name == "odometry_fusion") {
-    options.odometry_fusion = value != 0.0;
-    return {};
-  }
-  if (name == "refine_from_prediction") {
-    options.refine_from_prediction = value != 0.0;
+  for (const auto& [flag_name, flag] : kFlagFields) {
+    if (name != flag_name) continue;
+    options.*flag = value != 0.0;
     return {};
   }
   if (name == "seed") {
