@@ -21,11 +21,13 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <limits>
 #include <random>
 #include <functional>
 #include <opencv2/imgcodecs.hpp>
 #include <sstream>
 #include <stdexcept>
+#include <unordered_map>
 
 namespace nifti_slam {
 
@@ -240,7 +242,7 @@ std::string RbpfOptions::toIni() const {
       << "maxDistanceInsertion=" << max_insertion_range
       << "\nmaxOccupancyUpdateCertainty=" << max_occupancy_update_certainty
       << "\nconsiderInvalidRangesAsFreeSpace=" << (no_return_as_free ? 1 : 0)
-      << "\nwideningBeamsWithDistance=0\nminLaserScanNoiseStd=0.001\n"
+      << "\nwideningBeamsWithDistance=" << (widening_beams ? 1 : 0) << "\nminLaserScanNoiseStd=0.001\n"
       << "[SLAM_occupancyGrid_00_likelihoodOpts]\n"
       << "likelihoodMethod=" << likelihood_method << "\nLF_decimation=" << likelihood_decimation
       << "\nLF_stdHit=" << likelihood_std_hit << "\nLF_maxCorrsDistance=" << likelihood_max_corr_distance
@@ -304,9 +306,11 @@ const OptionField kOptionFields[] = {
 // On/off options: any non-zero value sets them.
 const std::pair<const char*, bool RbpfOptions::*> kFlagFields[] = {
     {"no_return_as_free", &RbpfOptions::no_return_as_free},
+    {"widening_beams", &RbpfOptions::widening_beams},
     {"exact_insertion_angles", &RbpfOptions::exact_insertion_angles},
     {"odometry_fusion", &RbpfOptions::odometry_fusion},
     {"refine_from_prediction", &RbpfOptions::refine_from_prediction},
+    {"hit_mean_targets", &RbpfOptions::hit_mean_targets},
 };
 
 }  // namespace
@@ -364,6 +368,28 @@ struct RbpfSlam::Impl {
   size_t fused_proposals = 0, odometry_fallbacks = 0;
   // Draws of the fused proposal (MRPT's global generator keeps a cached Gaussian across reseeding).
   std::mt19937 rng;
+  // Per particle (same order as set->m_particles), for hit_mean_targets: the sum and count of the returns
+  // inserted into each grid cell, keyed by cellKey.
+  struct HitSum {
+    double x = 0.0, y = 0.0;
+    int count = 0;
+  };
+  using HitMeans = std::unordered_map<uint64_t, HitSum>;
+  std::vector<HitMeans> hit_means;
+
+  bool keepsHitMeans() const {
+    return options.hit_mean_targets && options.odometry_fusion && options.pf_algorithm == 2 &&
+           options.refine_iterations > 0;
+  }
+
+  // A grid cell's key that survives the grid growing: its integer position on the lattice of the first grid,
+  // whose corner is at -initial_half_size (growing adds whole cells).
+  uint64_t cellKey(const mrpt::maps::COccupancyGridMap2D& grid, int cx, int cy) const {
+    const double res = grid.getResolution();
+    const auto kx = static_cast<int32_t>(cx + std::lround((grid.getXMin() + options.initial_half_size) / res));
+    const auto ky = static_cast<int32_t>(cy + std::lround((grid.getYMin() + options.initial_half_size) / res));
+    return (static_cast<uint64_t>(static_cast<uint32_t>(kx)) << 32) | static_cast<uint32_t>(ky);
+  }
 
   void start() {
     mrpt::random::getRandomGenerator().randomize(options.seed);
@@ -371,6 +397,7 @@ struct RbpfSlam::Impl {
     set = std::make_unique<mrpt::maps::CMultiMetricMapPDF>(construction.PF_options, construction.mapsInitializers,
                                                            construction.predictionOptions);
     set->setVerbosityLevel(mrpt::system::LVL_ERROR);
+    hit_means.assign(keepsHitMeans() ? set->m_particles.size() : 0, HitMeans{});
     started = false;
     update_log.clear();
     odometry_jumps = 0;
@@ -413,6 +440,7 @@ struct RbpfSlam::Impl {
       const mrpt::poses::CPose2D last(mrpt::poses::CPose3D(particle.d->robotPath.back()));
       const mrpt::poses::CPose2D predicted = last + increment;
       const auto grid = particle.d->mapTillNow.mapByClass<mrpt::maps::COccupancyGridMap2D>();
+      const HitMeans* means = hit_means.empty() ? nullptr : &hit_means[i];
       mrpt::slam::CICP::TReturnInfo icp_info;
       const mrpt::poses::CPose2D matched = icp.Align(grid.get(), &local, predicted, icp_info)->getMeanVal();
       ++fused_proposals;
@@ -425,21 +453,47 @@ struct RbpfSlam::Impl {
         const double res = grid->getResolution();
         const int reach = std::max(1, static_cast<int>(std::ceil(options.refine_max_distance / res)));
         const double max_d2 = options.refine_max_distance * options.refine_max_distance;
+        // The nearest occupied cell's target: its returns' mean with hit means (a cell that has none, its centre).
+        // A mean lies within its cell, so only cells whose centre is within a cell diagonal of the nearest centre
+        // are looked up.
+        struct Candidate {
+          int x, y;
+          double ox, oy, d2;  // centre, squared distance to it
+        };
+        std::vector<Candidate> candidates;
+        const double diagonal = std::sqrt(2.0) * res;
         const NearestOccupied nearest = [&](double wx, double wy, double* qx, double* qy) {
           const int cx = grid->x2idx(wx), cy = grid->y2idx(wy);
-          double best = max_d2;
-          bool found = false;
+          candidates.clear();
+          double nearest_centre2 = std::numeric_limits<double>::infinity();
           for (int y = std::max(0, cy - reach); y <= std::min<int>(grid->getSizeY() - 1, cy + reach); ++y) {
             for (int x = std::max(0, cx - reach); x <= std::min<int>(grid->getSizeX() - 1, cx + reach); ++x) {
               if (grid->getCell(x, y) >= kOccupiedFree) continue;
               const double ox = grid->idx2x(x), oy = grid->idx2y(y);
               const double d2 = (ox - wx) * (ox - wx) + (oy - wy) * (oy - wy);
-              if (d2 < best) {
-                best = d2;
-                *qx = ox;
-                *qy = oy;
-                found = true;
+              candidates.push_back({x, y, ox, oy, d2});
+              nearest_centre2 = std::min(nearest_centre2, d2);
+            }
+          }
+          const double reach_mean = std::sqrt(nearest_centre2) + diagonal;
+          double best = max_d2;
+          bool found = false;
+          for (const Candidate& c : candidates) {
+            double tx = c.ox, ty = c.oy, t2 = c.d2;
+            if (means) {
+              if (c.d2 > reach_mean * reach_mean) continue;
+              const auto hit = means->find(cellKey(*grid, c.x, c.y));
+              if (hit != means->end()) {
+                tx = hit->second.x / hit->second.count;
+                ty = hit->second.y / hit->second.count;
+                t2 = (tx - wx) * (tx - wx) + (ty - wy) * (ty - wy);
               }
+            }
+            if (t2 < best) {
+              best = t2;
+              *qx = tx;
+              *qy = ty;
+              found = true;
             }
           }
           return found;
@@ -470,7 +524,54 @@ struct RbpfSlam::Impl {
       particle.log_w += pf.powFactor * log_likelihood;
     }
     set->normalizeWeights();
-    if (set->ESS() < pf.BETA) set->performResampling(pf);
+    if (set->ESS() < pf.BETA) resample();
+  }
+
+  // CParticleFilterCapable::performResampling, with the hit sums following their particles.
+  void resample() {
+    std::vector<double> log_w(set->m_particles.size());
+    for (size_t i = 0; i < log_w.size(); ++i) log_w[i] = set->m_particles[i].log_w;
+    std::vector<size_t> chosen;
+    mrpt::bayes::CParticleFilterCapable::computeResampling(construction.PF_options.resamplingMethod, log_w, chosen);
+    set->performSubstitution(chosen);  // new particle i is old particle sorted(chosen)[i]
+    for (auto& particle : set->m_particles) particle.log_w = 0.0;
+    if (hit_means.empty()) return;
+    std::sort(chosen.begin(), chosen.end());
+    std::vector<HitMeans> next(chosen.size());
+    for (size_t i = 0; i < chosen.size(); ++i) {
+      const bool last_use = i + 1 == chosen.size() || chosen[i + 1] != chosen[i];
+      next[i] = last_use ? std::move(hit_means[chosen[i]]) : hit_means[chosen[i]];
+    }
+    hit_means = std::move(next);
+  }
+
+  // Adds the returns of `scan` (the beams the filter matched) at each particle's new pose to its hit sums.
+  void accumulateHits(const mrpt::obs::CObservation2DRangeScan& scan) {
+    if (hit_means.size() != set->m_particles.size()) return;
+    const size_t n = scan.getScanSize();
+    const double increment = scan.aperture / static_cast<double>(n - 1);
+    for (size_t p = 0; p < set->m_particles.size(); ++p) {
+      auto& particle = set->m_particles[p];
+      const mrpt::poses::CPose3D sensor = mrpt::poses::CPose3D(particle.d->robotPath.back()) + scan.sensorPose;
+      const auto grid = particle.d->mapTillNow.mapByClass<mrpt::maps::COccupancyGridMap2D>();
+      const double c = std::cos(sensor.yaw()), s = std::sin(sensor.yaw());
+      for (size_t i = 0; i < n; ++i) {
+        if (!scan.getScanRangeValidity(i)) continue;
+        const double r = scan.getScanRange(i);
+        if (r > options.max_insertion_range) continue;
+        const double a = -0.5 * scan.aperture + i * increment;
+        const double lx = r * std::cos(a), ly = r * std::sin(a);
+        const double hx = sensor.x() + c * lx - s * ly, hy = sensor.y() + s * lx + c * ly;
+        const int cx = grid->x2idx(hx), cy = grid->y2idx(hy);
+        if (cx < 0 || cy < 0 || cx >= static_cast<int>(grid->getSizeX()) || cy >= static_cast<int>(grid->getSizeY())) {
+          continue;
+        }
+        HitSum& sum = hit_means[p][cellKey(*grid, cx, cy)];
+        sum.x += hx;
+        sum.y += hy;
+        ++sum.count;
+      }
+    }
   }
 
   // Lets MRPT insert observations into the particles' grids itself, or not.
@@ -639,6 +740,7 @@ bool RbpfSlam::addScan(const Pose2D& odometry, const LaserScan& scan, double sta
     d.setGridInsertion(!d.options.exact_insertion_angles);
     d.set->insertObservation(frame);
     if (d.options.exact_insertion_angles) d.insertIntoGrids(*inserted);
+    d.accumulateHits(*obs);
     for (auto& particle : d.set->m_particles) particle.d->mapTillNow.auxParticleFilterCleanUp();
   } catch (const std::exception& e) {
     throw std::runtime_error(std::string("MRPT rejected the update: ") + e.what());

@@ -37,6 +37,7 @@ struct RbpfOptions {
   double max_insertion_range = 30.0; // m
   double max_occupancy_update_certainty = 0.60;
   bool no_return_as_free = true;     // no-return beams clear space up to max range
+  bool widening_beams = false;       // MRPT's wideningBeamsWithDistance: beams clear the wedge to their neighbour
   // Likelihood field model
   int likelihood_method = 4;         // MRPT: 4 likelihood field (truncated)
   double likelihood_std_hit = 0.50;  // m
@@ -66,6 +67,10 @@ struct RbpfOptions {
   int refine_iterations = 5;
   double refine_max_distance = 0.2;  // m
   bool refine_from_prediction = false;  // start the refinement at the odometry prediction, not the ICP match
+  // The refinement matches against the mean of the returns each occupied cell has received (as GMapping's
+  // cells keep), not the cell's centre: sub-cell targets (false: centres, a bias of up to half a cell that
+  // new map parts inherit from the pose they were inserted at).
+  bool hit_mean_targets = true;
   // Odometry motion model (MRPT Gaussian, its defaults): xy std-dev = a1 [m/m] * trans + a2 [m/deg] * rot,
   // yaw std-dev = a3 [deg/m] * trans + a4 [deg/deg] * rot
   std::array<double, 4> motion_alphas{{0.01, 0.0573, 0.01745, 0.05}};

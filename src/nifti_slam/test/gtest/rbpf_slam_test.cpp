@@ -404,7 +404,8 @@ TEST(RbpfSlam, OdometryFusionHoldsOdometryAlongACorridor) {
   const double mrpt = corridorDrive(options);
   std::printf("along-corridor error: refined %.3f m, fused ICP match %.3f m, MRPT's proposal %.3f m\n", refined,
               fused, mrpt);
-  // Seeds 0 to 4: refined 0.016 to 0.053 m, fused ICP match 0.024 to 0.077 m.
+  // Noise and filter seeds 0 to 5: refined 0.011 to 0.055 m (0.015 to 0.047 m matching cell centres, not hit
+  // means); these seeds 0.073 m. Fused ICP match: 0.024 to 0.077 m.
   EXPECT_LT(refined, 0.1);
   EXPECT_LT(fused, 0.1);
   EXPECT_GT(mrpt, 1.0);
@@ -427,4 +428,43 @@ TEST(RbpfSlam, FusedProposalTracksALoopWithDriftingOdometry) {
               slam.fusedProposals(), slam.odometryFallbacks());
   EXPECT_GT(slam.fusedProposals(), 20u * 30u);
   EXPECT_LT(max_error, 0.15);
+}
+
+// Back and forth through the room (walls mid-cell) with exact odometry and one particle at its proposal's mean:
+// what the matcher alone does to the pose. Returns the RMS position error at the filter updates.
+double matcherDrift(bool hit_mean_targets) {
+  nifti_slam::RbpfOptions options;
+  options.particles = 1;
+  options.fusion_sample_scale = 0.0;
+  options.resolution = 0.1;
+  options.hit_mean_targets = hit_mean_targets;
+  nifti_slam::RbpfSlam slam(options);
+  std::mt19937 rng(3);
+  const Pose2D start{2.03, 4.04, 0.0};
+  Pose2D truth = start;
+  double sum2 = 0.0, stamp = 0.0;
+  int updates = 0;
+  for (int leg = 0; leg < 4; ++leg) {
+    for (int i = 0; i < 80 + 16; ++i) {
+      const bool turning = i >= 80;
+      truth = nifti_slam::compose(truth, {turning ? 0.0 : 0.1, 0.0, turning ? M_PI / 16 : 0.0});
+      stamp += 0.1;
+      if (slam.addScan(nifti_slam::compose(nifti_slam::inverse(start), truth), scanAt(truth, rng), stamp)) {
+        const Pose2D expected = nifti_slam::compose(nifti_slam::inverse(start), truth);
+        const Pose2D got = slam.currentPose().pose;
+        sum2 += std::pow(got.x - expected.x, 2) + std::pow(got.y - expected.y, 2);
+        ++updates;
+      }
+    }
+  }
+  return std::sqrt(sum2 / updates);
+}
+
+TEST(RbpfSlam, HitMeanTargetsRemoveTheCellCentreBias) {
+  const double means = matcherDrift(true), centres = matcherDrift(false);
+  std::printf("exact odometry, 0.1 m cells: RMS error %.4f m matching hit means, %.4f m cell centres\n", means,
+              centres);
+  // Noise seeds 0 to 7: 0.0019 to 0.0036 m against 0.0222 to 0.0224 m.
+  EXPECT_LT(means, 0.008);
+  EXPECT_GT(centres, 0.015);
 }
