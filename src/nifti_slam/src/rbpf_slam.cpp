@@ -21,7 +21,6 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
-#include <limits>
 #include <random>
 #include <functional>
 #include <opencv2/imgcodecs.hpp>
@@ -103,7 +102,8 @@ std::vector<ScanLine> scanLines(const LaserScan& scan, double line_max_rms, doub
     scatter /= m;
     Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> eig(scatter);
     if (eig.eigenvalues()(0) > max_var) continue;  // not a line (a corner, clutter)
-    const Eigen::Vector2d normal = eig.eigenvectors().col(0);
+    Eigen::Vector2d normal = eig.eigenvectors().col(0);
+    if (normal.x() * (scan.sensor_pose.x - px[i]) + normal.y() * (scan.sensor_pose.y - py[i]) < 0.0) normal = -normal;
     out.push_back({px[i], py[i], normal.x(), normal.y()});
   }
   return out;
@@ -158,9 +158,9 @@ Gaussian3 refineWithOdometry(const std::vector<ScanLine>& lines, const NearestOc
     const double cy = std::cos(pose.yaw), sy = std::sin(pose.yaw);
     for (const auto& l : lines) {
       const double wx = pose.x + cy * l.x - sy * l.y, wy = pose.y + sy * l.x + cy * l.y;
-      double qx, qy;
-      if (!nearest(wx, wy, &qx, &qy)) continue;
       const double nwx = cy * l.nx - sy * l.ny, nwy = sy * l.nx + cy * l.ny;  // the normal in the map frame
+      double qx, qy;
+      if (!nearest(wx, wy, nwx, nwy, &qx, &qy)) continue;
       const double r = nwx * (wx - qx) + nwy * (wy - qy);
       const double w = 1.0 / (1.0 + r * r / var);  // Cauchy: a wrong correspondence pulls little
       const Eigen::Vector3d jac = lineJacobian(l);
@@ -372,6 +372,7 @@ struct RbpfSlam::Impl {
   // inserted into each grid cell, keyed by cellKey.
   struct HitSum {
     double x = 0.0, y = 0.0;
+    double view_x = 0.0, view_y = 0.0;  // unit vectors from the returns towards the sensor
     int count = 0;
   };
   using HitMeans = std::unordered_map<uint64_t, HitSum>;
@@ -453,41 +454,41 @@ struct RbpfSlam::Impl {
         const double res = grid->getResolution();
         const int reach = std::max(1, static_cast<int>(std::ceil(options.refine_max_distance / res)));
         const double max_d2 = options.refine_max_distance * options.refine_max_distance;
-        // The nearest occupied cell's target: its returns' mean with hit means (a cell that has none, its centre).
-        // A mean lies within its cell, so only cells whose centre is within a cell diagonal of the nearest centre
-        // are looked up.
+        // The nearest occupied cell's target. With hit means: its returns' mean, and only cells that have
+        // returns seen from the side the scan sees (the upsampled copy's cells and the far faces of thin walls
+        // are no evidence); a mean lies within half a diagonal of its cell's centre, so cells are tried by
+        // distance of their centres until none can be nearer.
         struct Candidate {
           int x, y;
           double ox, oy, d2;  // centre, squared distance to it
         };
         std::vector<Candidate> candidates;
-        const double diagonal = std::sqrt(2.0) * res;
-        const NearestOccupied nearest = [&](double wx, double wy, double* qx, double* qy) {
+        const double half_diagonal = std::sqrt(0.5) * res;
+        const NearestOccupied nearest = [&](double wx, double wy, double nx, double ny, double* qx, double* qy) {
           const int cx = grid->x2idx(wx), cy = grid->y2idx(wy);
           candidates.clear();
-          double nearest_centre2 = std::numeric_limits<double>::infinity();
           for (int y = std::max(0, cy - reach); y <= std::min<int>(grid->getSizeY() - 1, cy + reach); ++y) {
             for (int x = std::max(0, cx - reach); x <= std::min<int>(grid->getSizeX() - 1, cx + reach); ++x) {
               if (grid->getCell(x, y) >= kOccupiedFree) continue;
               const double ox = grid->idx2x(x), oy = grid->idx2y(y);
-              const double d2 = (ox - wx) * (ox - wx) + (oy - wy) * (oy - wy);
-              candidates.push_back({x, y, ox, oy, d2});
-              nearest_centre2 = std::min(nearest_centre2, d2);
+              candidates.push_back({x, y, ox, oy, (ox - wx) * (ox - wx) + (oy - wy) * (oy - wy)});
             }
           }
-          const double reach_mean = std::sqrt(nearest_centre2) + diagonal;
+          std::sort(candidates.begin(), candidates.end(),
+                    [](const Candidate& a, const Candidate& b) { return a.d2 < b.d2; });
           double best = max_d2;
           bool found = false;
           for (const Candidate& c : candidates) {
             double tx = c.ox, ty = c.oy, t2 = c.d2;
             if (means) {
-              if (c.d2 > reach_mean * reach_mean) continue;
+              const double bound = std::sqrt(c.d2) - half_diagonal;
+              if (bound > 0.0 && bound * bound >= best) break;
               const auto hit = means->find(cellKey(*grid, c.x, c.y));
-              if (hit != means->end()) {
-                tx = hit->second.x / hit->second.count;
-                ty = hit->second.y / hit->second.count;
-                t2 = (tx - wx) * (tx - wx) + (ty - wy) * (ty - wy);
-              }
+              if (hit == means->end()) continue;
+              if (hit->second.view_x * nx + hit->second.view_y * ny <= 0.0) continue;
+              tx = hit->second.x / hit->second.count;
+              ty = hit->second.y / hit->second.count;
+              t2 = (tx - wx) * (tx - wx) + (ty - wy) * (ty - wy);
             }
             if (t2 < best) {
               best = t2;
@@ -569,6 +570,8 @@ struct RbpfSlam::Impl {
         HitSum& sum = hit_means[p][cellKey(*grid, cx, cy)];
         sum.x += hx;
         sum.y += hy;
+        sum.view_x -= c * std::cos(a) - s * std::sin(a);
+        sum.view_y -= s * std::cos(a) + c * std::sin(a);
         ++sum.count;
       }
     }

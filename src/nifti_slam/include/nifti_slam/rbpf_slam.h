@@ -68,8 +68,10 @@ struct RbpfOptions {
   double refine_max_distance = 0.2;  // m
   bool refine_from_prediction = false;  // start the refinement at the odometry prediction, not the ICP match
   // The refinement matches against the mean of the returns each occupied cell has received (as GMapping's
-  // cells keep), not the cell's centre: sub-cell targets (false: centres, a bias of up to half a cell that
-  // new map parts inherit from the pose they were inserted at).
+  // cells keep), not the cell's centre, and only cells whose returns were seen from the side the scan sees the
+  // surface from (not the far face of a thin wall; cells filled only by insertion_upsampling have no returns).
+  // false: cell centres, a bias of up to half a cell that new map parts inherit from the pose they were
+  // inserted at, and a pull towards a wall's far face.
   bool hit_mean_targets = true;
   // Odometry motion model (MRPT Gaussian, its defaults): xy std-dev = a1 [m/m] * trans + a2 [m/deg] * rot,
   // yaw std-dev = a3 [deg/m] * trans + a4 [deg/deg] * rot
@@ -116,7 +118,7 @@ struct LaserScan {
 std::array<double, 9> scanInformation(const LaserScan& scan, double point_std, double line_max_rms,
                                       double normal_span);
 
-// A scan return on a line: the point and the line's unit normal, in base_link.
+// A scan return on a line: the point and the line's unit normal (towards the sensor), in base_link.
 struct ScanLine {
   double x, y, nx, ny;
 };
@@ -136,7 +138,8 @@ Gaussian3 fuseWithOdometry(const std::array<double, 3>& match, const std::array<
                            const std::array<double, 9>& odometry_covariance);
 
 // The map's nearest occupied point to (x, y) within the search distance: true and its coordinates, or false.
-using NearestOccupied = std::function<bool(double x, double y, double* qx, double* qy)>;
+// (nx, ny): the return's line normal in the map frame, towards the sensor (the side the surface is seen from).
+using NearestOccupied = std::function<bool(double x, double y, double nx, double ny, double* qx, double* qy)>;
 // Point-to-line Gauss-Newton on the scan's lines against `nearest`, with the odometry prior N(predicted,
 // odometry_covariance in the predicted pose's frame), starting at `start`, Cauchy-weighted residuals with
 // scale point_std. Returns the offset of the optimum from `predicted` (x, y, yaw in its frame) and the inverse

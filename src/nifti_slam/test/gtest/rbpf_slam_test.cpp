@@ -12,29 +12,29 @@ using nifti_slam::Pose2D;
 
 namespace {
 
+// Range from (x, y) along `angle` to the box [x0, x1] x [y0, y1]: to its far side from inside, else to its near
+// side (1e9 when the ray misses it).
+double boxRange(double x, double y, double angle, double x0, double x1, double y0, double y1, bool inside) {
+  const double dx = std::cos(angle), dy = std::sin(angle);
+  double t_enter = -1e9, t_exit = 1e9;
+  for (int axis = 0; axis < 2; ++axis) {
+    const double o = axis ? y : x, d = axis ? dy : dx, lo = axis ? y0 : x0, hi = axis ? y1 : x1;
+    if (std::fabs(d) < 1e-12) {
+      if (o < lo || o > hi) return 1e9;  // parallel to this slab and outside it: no hit
+      continue;
+    }
+    double a = (lo - o) / d, b = (hi - o) / d;
+    if (a > b) std::swap(a, b);
+    t_enter = std::max(t_enter, a);
+    t_exit = std::min(t_exit, b);
+  }
+  if (inside) return t_exit;
+  return t_enter <= t_exit && t_enter > 0 ? t_enter : 1e9;
+}
+
 // Range from (x, y) along `angle` to the walls of the room [0, 12] x [0, 8] plus a pillar [5, 6] x [3, 4].
 double roomRange(double x, double y, double angle) {
-  const double dx = std::cos(angle), dy = std::sin(angle);
-  double best = 1e9;
-  auto slab = [&](double x0, double x1, double y0, double y1, bool inside) {
-    double t_enter = -1e9, t_exit = 1e9;
-    for (int axis = 0; axis < 2; ++axis) {
-      const double o = axis ? y : x, d = axis ? dy : dx, lo = axis ? y0 : x0, hi = axis ? y1 : x1;
-      if (std::fabs(d) < 1e-12) {
-        if (o < lo || o > hi) return;  // parallel to this slab and outside it: no hit
-        continue;
-      }
-      double a = (lo - o) / d, b = (hi - o) / d;
-      if (a > b) std::swap(a, b);
-      t_enter = std::max(t_enter, a);
-      t_exit = std::min(t_exit, b);
-    }
-    if (inside) best = std::min(best, t_exit);
-    else if (t_enter <= t_exit && t_enter > 0) best = std::min(best, t_enter);
-  };
-  slab(0, 12, 0, 8, true);
-  slab(5, 6, 3, 4, false);
-  return best;
+  return std::min(boxRange(x, y, angle, 0, 12, 0, 8, true), boxRange(x, y, angle, 5, 6, 3, 4, false));
 }
 
 // A noisy 180 degree scan of `beams` + 1 beams from p; ranges beyond range_max are no-returns (inf).
@@ -467,4 +467,43 @@ TEST(RbpfSlam, HitMeanTargetsRemoveTheCellCentreBias) {
   // Noise seeds 0 to 7: 0.0019 to 0.0036 m against 0.0222 to 0.0224 m.
   EXPECT_LT(means, 0.008);
   EXPECT_GT(centres, 0.015);
+}
+
+namespace {
+
+// The room [0, 12] x [0, 8] split by a partition 0.06 m thick at x = 6 with a door at y in [3.4, 4.6].
+double twoRoomsRange(double x, double y, double angle) {
+  return std::min({boxRange(x, y, angle, 0, 12, 0, 8, true), boxRange(x, y, angle, 6.0, 6.06, 0, 3.4, false),
+                   boxRange(x, y, angle, 6.0, 6.06, 4.6, 8, false)});
+}
+
+}  // namespace
+
+// Through the door and back with exact odometry, one particle at its proposal's mean: on the way back the
+// partition's far face comes into view a cell from the near face mapped on the way out, and must not be matched
+// to it (returns are matched only to cells seen from the same side).
+TEST(RbpfSlam, HitMeanTargetsKeepAThinWallsFacesApart) {
+  nifti_slam::RbpfOptions options;
+  options.particles = 1;
+  options.fusion_sample_scale = 0.0;
+  nifti_slam::RbpfSlam slam(options);
+  std::mt19937 rng(5);
+  const Pose2D start{2.0, 4.0, 0.0};
+  Pose2D truth = start;
+  double worst = 0.0, stamp = 0.0;
+  auto step = [&](const Pose2D& motion) {
+    truth = nifti_slam::compose(truth, motion);
+    stamp += 0.1;
+    const Pose2D odometry = nifti_slam::compose(nifti_slam::inverse(start), truth);
+    if (slam.addScan(odometry, simulatedScan(twoRoomsRange, truth, 360, rng), stamp)) {
+      const Pose2D got = slam.currentPose().pose;
+      worst = std::max(worst, std::hypot(got.x - odometry.x, got.y - odometry.y));
+    }
+  };
+  for (int i = 0; i < 80; ++i) step({0.1, 0.0, 0.0});       // to x = 10
+  for (int i = 0; i < 16; ++i) step({0.0, 0.0, M_PI / 16});  // turn round
+  for (int i = 0; i < 80; ++i) step({0.1, 0.0, 0.0});       // back to x = 2
+  std::printf("thin wall seen from both sides: worst error %.4f m\n", worst);
+  // Noise seeds 5 to 7: 0.013 to 0.014 m; matching either face, 0.050 to 0.052 m.
+  EXPECT_LT(worst, 0.025);
 }
