@@ -411,15 +411,13 @@ TEST(RbpfSlam, OdometryFusionHoldsOdometryAlongACorridor) {
   EXPECT_GT(mrpt, 1.0);
 }
 
-// config/sim.yaml's settings (the optimal proposal with odometry fusion and point-to-line refinement) round the
-// room with drifting odometry.
+// The optimal proposal with odometry fusion and point-to-line refinement, with config/sim.yaml's particles,
+// round the room with drifting odometry.
 TEST(RbpfSlam, FusedProposalTracksALoopWithDriftingOdometry) {
   nifti_slam::RbpfOptions options;
   options.particles = 30;
-  options.likelihood_std_hit = 0.2;
-  options.odometry_fusion = true;
-  options.refine_iterations = 5;
-  options.scan_point_std = 0.1;
+  ASSERT_TRUE(options.odometry_fusion);
+  ASSERT_EQ(options.refine_iterations, 5);
   options.linear_update = 0.3;
   options.angular_update = 0.2;
   nifti_slam::RbpfSlam slam(options);
