@@ -380,7 +380,7 @@ struct RbpfSlam::Impl {
 
   bool keepsHitMeans() const {
     return options.hit_mean_targets && options.odometry_fusion && options.pf_algorithm == 2 &&
-           options.refine_iterations > 0;
+           options.refine_iterations > 0 && options.exact_insertion_angles;
   }
 
   // A grid cell's key that survives the grid growing: its integer position on the lattice of the first grid,
@@ -561,8 +561,8 @@ struct RbpfSlam::Impl {
         const double r = scan.getScanRange(i);
         if (r > options.max_insertion_range) continue;
         const double a = -0.5 * scan.aperture + i * increment;
-        const double lx = r * std::cos(a), ly = r * std::sin(a);
-        const double hx = sensor.x() + c * lx - s * ly, hy = sensor.y() + s * lx + c * ly;
+        const double bx = c * std::cos(a) - s * std::sin(a), by = s * std::cos(a) + c * std::sin(a);  // the beam
+        const double hx = sensor.x() + r * bx, hy = sensor.y() + r * by;
         const int cx = grid->x2idx(hx), cy = grid->y2idx(hy);
         if (cx < 0 || cy < 0 || cx >= static_cast<int>(grid->getSizeX()) || cy >= static_cast<int>(grid->getSizeY())) {
           continue;
@@ -570,8 +570,8 @@ struct RbpfSlam::Impl {
         HitSum& sum = hit_means[p][cellKey(*grid, cx, cy)];
         sum.x += hx;
         sum.y += hy;
-        sum.view_x -= c * std::cos(a) - s * std::sin(a);
-        sum.view_y -= s * std::cos(a) + c * std::sin(a);
+        sum.view_x -= bx;
+        sum.view_y -= by;
         ++sum.count;
       }
     }
