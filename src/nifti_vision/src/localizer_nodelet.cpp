@@ -25,6 +25,7 @@
 //                                 the shift from the face a sided detector saw to the object's centre
 //   ~default_box_size 1.0         m, cube for other labels
 //   ~fit_to_map true              sided objects: depth and face direction from the laser `map` (refineWithMap)
+//   ~map_depth_window 3.0         m, the face is searched this far before and beyond the triangulated range
 #include <diagnostic_msgs/KeyValue.h>
 #include <nifti_msgs/BearingDetectionArray.h>
 #include <nav_msgs/OccupancyGrid.h>
@@ -154,6 +155,7 @@ class LocalizerNodelet : public nodelet::Nodelet {
     markers_pub_ = nh.advertise<visualization_msgs::MarkerArray>("localized_objects/markers", 1, true);
     sub_ = nh.subscribe("bearing_detections", 10, &LocalizerNodelet::onDetections, this);
     pnh.param("fit_to_map", fit_to_map_, true);
+    pnh.param("map_depth_window", map_refine_.depth_window, map_refine_.depth_window);
     if (fit_to_map_) map_sub_ = nh.subscribe("map", 1, &LocalizerNodelet::onMap, this);
     publish();  // latched empty list until the first objects
     if (rate > 0.0) timer_ = nh.createTimer(ros::Duration(1.0 / rate), &LocalizerNodelet::onTimer, this);
@@ -229,7 +231,7 @@ class LocalizerNodelet : public nodelet::Nodelet {
         view.resolution = grid_->info.resolution;
         view.origin_x = grid_->info.origin.position.x;
         view.origin_y = grid_->info.origin.position.y;
-        refineWithMap(view, dets, MapRefineOptions(), &obj);
+        refineWithMap(view, dets, map_refine_, &obj);
       }
       obj.position = faceToCentre(obj, size->second[0], size->second[1]);
     }
@@ -316,6 +318,7 @@ class LocalizerNodelet : public nodelet::Nodelet {
   ros::Subscriber sub_, map_sub_;
   nav_msgs::OccupancyGrid::ConstPtr grid_;
   bool fit_to_map_ = true;
+  MapRefineOptions map_refine_;
   ros::Timer timer_;
 };
 

@@ -133,7 +133,10 @@ struct OccupancyView {
 // turn it by -+90 deg). Returns the number of rays that hit; the object is unchanged when fewer than
 // min_hits did.
 struct MapRefineOptions {
-  double depth_window = 1.5, face_radius = 0.8, min_elongation = 3.0;
+  // m: each supporting ray is searched for the face this far before and beyond the triangulated range (a
+  // short baseline can put the face 2 m short: seen in vision_sim.test with 1.5 m)
+  double depth_window = 3.0;
+  double face_radius = 0.8, min_elongation = 3.0;
   int min_hits = 5, min_cells = 8;
 };
 int refineWithMap(const OccupancyView& map, const std::vector<Detection>& detections, const MapRefineOptions& options,

@@ -403,9 +403,14 @@ TEST(RefineWithMap, DepthAndFaceDirectionFromTheLaserMap) {
   obj.seen_side = Side::kBack;
   obj.yaw = 0.05;                                   // biased by the one-sided views
   obj.position = Eigen::Vector3d(9.3, 4.8, 0.75);  // triangulated 0.7 m short
+  LocalizedObject far_short = obj;
   EXPECT_EQ(refineWithMap(view, dets, MapRefineOptions(), &obj), 12);
   EXPECT_LT(std::hypot(obj.position.x() - rear.x(), obj.position.y() - rear.y()), 0.1);
   EXPECT_NEAR(obj.yaw, yaw, 0.03);
+  // Triangulated 1.9 m short (a short baseline): still within the search window.
+  far_short.position = Eigen::Vector3d(8.2, 4.4, 0.75);
+  EXPECT_EQ(refineWithMap(view, dets, MapRefineOptions(), &far_short), 12);
+  EXPECT_LT(std::hypot(far_short.position.x() - rear.x(), far_short.position.y() - rear.y()), 0.1);
 
   // No map evidence (all unknown): unchanged; unknown yaw: never refined.
   std::vector<std::int8_t> unknown(grid.size(), -1);
