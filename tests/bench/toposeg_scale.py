@@ -51,7 +51,7 @@ sys.path.insert(0, str(ROOT / "src" / "nifti_toposeg" / "src"))
 from nifti_toposeg import IncrementalSegmenter, SegmentationParams, segment  # noqa: E402
 from nifti_toposeg.baselines import dense_spectral_labels  # noqa: E402
 from nifti_toposeg.mapimage import load_map_image  # noqa: E402
-from nifti_toposeg.metrics import ground_truth_rooms, id_changes, precision_recall  # noqa: E402
+from nifti_toposeg.metrics import IdChanges, ground_truth_rooms, precision_recall  # noqa: E402
 from nifti_toposeg.segmenter import MapContext  # noqa: E402
 from nifti_toposeg.synthetic import UNKNOWN, office_block, reveal_disc, scan_seen  # noqa: E402
 
@@ -114,26 +114,20 @@ def consistency(name, step, params):
     start = free[np.argmin(((free - centre) ** 2).sum(axis=1))]
     reach = np.sqrt(((free - start) ** 2).sum(axis=1)).max()
     inc = IncrementalSegmenter(params)
-    fractions, times = [], []
-    prev = None
+    changes, times = IdChanges(), []
     r = step / RES
     while True:
         t = time.perf_counter()
         out = inc.update(reveal_disc(grid, start, r), RES)
         times.append(time.perf_counter() - t)
-        cur = out.node_labels
-        if prev is not None and out.changed:
-            f = id_changes(prev, cur)
-            if f is not None:
-                fractions.append(f)
-        prev = cur
+        changes.add(out)
         if r > reach:
             break
         r += step / RES
     gt = ground_truth_rooms(np.asarray(Image.open(DATA / (name + "_gt_segmentation.png")).convert("L")))
     final = precision_recall(np.flipud(out.labels), gt)
     oneoff = precision_recall(np.flipud(segment(grid, RES, (0.0, 0.0), params).labels), gt)
-    return fractions, times, final, oneoff
+    return changes.fractions, times, final, oneoff
 
 
 def lattice_graph(mask):
@@ -169,7 +163,7 @@ def laser_consistency(name, params, laser_range=8.0, step=1.0, robot_radius=0.3,
     given_up = np.zeros((hc, wc), dtype=bool)
     rr, cc = np.ogrid[:hc, :wc]
     inc = IncrementalSegmenter(params)
-    fractions, times, prev, scans, travelled = [], [], None, 0, 0.0
+    changes, times, scans, travelled = IdChanges(), [], 0, 0.0
     need_scan = True
     while scans < max_scans:
         if need_scan:
@@ -180,11 +174,7 @@ def laser_consistency(name, params, laser_range=8.0, step=1.0, robot_radius=0.3,
             out = inc.update(known, RES)
             times.append(time.perf_counter() - t)
             scans += 1
-            if prev is not None and out.changed:
-                f = id_changes(prev, out.node_labels)
-                if f is not None:
-                    fractions.append(f)
-            prev = out.node_labels
+            changes.add(out)
         # Plan on known free space with room for the robot; frontier: known free next to unseen space
         # (beam gaps of single cells ignored).
         free = known == 0
@@ -225,7 +215,7 @@ def laser_consistency(name, params, laser_range=8.0, step=1.0, robot_radius=0.3,
     final = precision_recall(np.flipud(out.labels), gt)
     oneoff = precision_recall(np.flipud(segment(known, RES, (0.0, 0.0), params).labels), gt)
     coverage = float(np.count_nonzero(known == 0)) / max(np.count_nonzero(grid == 0), 1)
-    return fractions, times, final, oneoff, dict(scans=scans, travelled=travelled, coverage=coverage)
+    return changes.fractions, times, final, oneoff, dict(scans=scans, travelled=travelled, coverage=coverage)
 
 
 def main():

@@ -50,3 +50,19 @@ def id_changes(prev, cur):
     cur = cur[:prev.shape[0], :prev.shape[1]]
     both = (prev > 0) & (cur > 0)
     return float(np.mean(prev[both] != cur[both])) if both.any() else None
+
+
+class IdChanges:
+    """The id_changes of successive results of an IncrementalSegmenter: add() each result; `fractions` holds
+    one figure per changed update that shares labelled nodes with the one before."""
+
+    def __init__(self):
+        self.fractions = []
+        self._previous = None
+
+    def add(self, result):
+        if self._previous is not None and result.changed:
+            fraction = id_changes(self._previous, result.node_labels)
+            if fraction is not None:
+                self.fractions.append(fraction)
+        self._previous = result.node_labels

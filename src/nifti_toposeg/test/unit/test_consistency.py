@@ -7,7 +7,7 @@ import scipy.sparse as sp
 import scipy.sparse.linalg as sla
 
 from nifti_toposeg import IncrementalSegmenter, SegmentationParams, segment
-from nifti_toposeg.metrics import id_changes
+from nifti_toposeg.metrics import IdChanges
 from nifti_toposeg.regions import merge_wide_passages
 from nifti_toposeg.segmenter import MapContext, label_origin, match_ids, whole_regions
 from nifti_toposeg.spectral import DENSE_MAX, smallest_eigenpairs
@@ -99,13 +99,11 @@ def test_hysteresis_keeps_a_growing_office_block_consistent_and_ends_like_a_one_
     fractions = {}
     for h in (0.0, 0.15):
         inc = IncrementalSegmenter(SegmentationParams(merge_hysteresis=h))
-        prev, fr = None, []
+        changes = IdChanges()
         for radius_m in np.arange(2.0, 30.0, 2.0):
             out = inc.update(reveal_disc(full, start, radius_m / RES), RES)
-            if prev is not None and out.changed:
-                fr.append(id_changes(prev, out.node_labels))
-            prev = out.node_labels
-        fractions[h] = np.mean(fr)
+            changes.add(out)
+        fractions[h] = np.mean(changes.fractions)
         once = segment(reveal_disc(full, start, 28.0 / RES), RES)
         assert abs(len(out.regions) - len(once.regions)) <= 1
     assert fractions[0.15] <= fractions[0.0] + 1e-9

@@ -3,7 +3,7 @@ caches of the incremental segmenter."""
 import numpy as np
 
 from nifti_toposeg import IncrementalSegmenter, SegmentationParams, segment
-from nifti_toposeg.metrics import id_changes
+from nifti_toposeg.metrics import IdChanges
 from nifti_toposeg.segmenter import MapContext, stick_to_previous
 from nifti_toposeg.synthetic import UNKNOWN, Canvas, corridor_with_rooms, office_block, reveal_disc, two_rooms
 
@@ -135,12 +135,10 @@ def test_growing_map_changes_few_ids_and_ends_like_a_one_off_segmentation():
     full = office_block(3, 5)
     start = (int(4.2 / RES), int(9.0 / RES))
     inc = IncrementalSegmenter(SegmentationParams())
-    prev, fractions = None, []
+    changes = IdChanges()
     for radius_m in np.arange(2.0, 30.0, 2.0):
         out = inc.update(reveal_disc(full, start, radius_m / RES), RES)
-        if prev is not None and out.changed:
-            fractions.append(id_changes(prev, out.node_labels))
-        prev = out.node_labels
+        changes.add(out)
     once = segment(reveal_disc(full, start, 28.0 / RES), RES)
-    assert np.mean(fractions) < 0.08
+    assert np.mean(changes.fractions) < 0.08
     assert abs(len(out.regions) - len(once.regions)) <= 1
