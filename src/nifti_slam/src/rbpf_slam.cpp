@@ -369,7 +369,7 @@ struct RbpfSlam::Impl {
   // Draws of the fused proposal (MRPT's global generator keeps a cached Gaussian across reseeding).
   std::mt19937 rng;
   // Per particle (same order as set->m_particles), for hit_mean_targets: the sum and count of the returns
-  // inserted into each grid cell, keyed by cellKey.
+  // inserted into each grid cell, keyed by CellKeys.
   struct HitSum {
     double x = 0.0, y = 0.0;
     double view_x = 0.0, view_y = 0.0;  // unit vectors from the returns towards the sensor
@@ -383,13 +383,18 @@ struct RbpfSlam::Impl {
            options.refine_iterations > 0 && options.exact_insertion_angles;
   }
 
-  // A grid cell's key that survives the grid growing: its integer position on the lattice of the first grid,
-  // whose corner is at -initial_half_size (growing adds whole cells).
-  uint64_t cellKey(const mrpt::maps::COccupancyGridMap2D& grid, int cx, int cy) const {
+  // Grid cells are keyed by their integer position on the lattice of the first grid, whose corner is at
+  // -initial_half_size (growing adds whole cells), so keys survive the grid growing. CellKeys: a grid's offset.
+  struct CellKeys {
+    int32_t x0, y0;
+    uint64_t operator()(int cx, int cy) const {
+      return (static_cast<uint64_t>(static_cast<uint32_t>(x0 + cx)) << 32) | static_cast<uint32_t>(y0 + cy);
+    }
+  };
+  CellKeys cellKeys(const mrpt::maps::COccupancyGridMap2D& grid) const {
     const double res = grid.getResolution();
-    const auto kx = static_cast<int32_t>(cx + std::lround((grid.getXMin() + options.initial_half_size) / res));
-    const auto ky = static_cast<int32_t>(cy + std::lround((grid.getYMin() + options.initial_half_size) / res));
-    return (static_cast<uint64_t>(static_cast<uint32_t>(kx)) << 32) | static_cast<uint32_t>(ky);
+    return {static_cast<int32_t>(std::lround((grid.getXMin() + options.initial_half_size) / res)),
+            static_cast<int32_t>(std::lround((grid.getYMin() + options.initial_half_size) / res))};
   }
 
   void start() {
@@ -464,6 +469,7 @@ struct RbpfSlam::Impl {
         };
         std::vector<Candidate> candidates;
         const double half_diagonal = std::sqrt(0.5) * res;
+        const CellKeys key = cellKeys(*grid);
         const NearestOccupied nearest = [&](double wx, double wy, double nx, double ny, double* qx, double* qy) {
           const int cx = grid->x2idx(wx), cy = grid->y2idx(wy);
           candidates.clear();
@@ -483,7 +489,7 @@ struct RbpfSlam::Impl {
             if (means) {
               const double bound = std::sqrt(c.d2) - half_diagonal;
               if (bound > 0.0 && bound * bound >= best) break;
-              const auto hit = means->find(cellKey(*grid, c.x, c.y));
+              const auto hit = means->find(key(c.x, c.y));
               if (hit == means->end()) continue;
               if (hit->second.view_x * nx + hit->second.view_y * ny <= 0.0) continue;
               tx = hit->second.x / hit->second.count;
@@ -549,25 +555,31 @@ struct RbpfSlam::Impl {
   // Adds the returns of `scan` (the beams the filter matched) at each particle's new pose to its hit sums.
   void accumulateHits(const mrpt::obs::CObservation2DRangeScan& scan) {
     if (hit_means.size() != set->m_particles.size()) return;
+    // The returns in the sensor frame: range and beam direction.
     const size_t n = scan.getScanSize();
     const double increment = scan.aperture / static_cast<double>(n - 1);
+    std::vector<std::array<double, 3>> returns;
+    for (size_t i = 0; i < n; ++i) {
+      if (!scan.getScanRangeValidity(i)) continue;
+      const double r = scan.getScanRange(i);
+      if (r > options.max_insertion_range) continue;
+      const double a = -0.5 * scan.aperture + i * increment;
+      returns.push_back({r, std::cos(a), std::sin(a)});
+    }
     for (size_t p = 0; p < set->m_particles.size(); ++p) {
       auto& particle = set->m_particles[p];
       const mrpt::poses::CPose3D sensor = mrpt::poses::CPose3D(particle.d->robotPath.back()) + scan.sensorPose;
       const auto grid = particle.d->mapTillNow.mapByClass<mrpt::maps::COccupancyGridMap2D>();
+      const CellKeys key = cellKeys(*grid);
       const double c = std::cos(sensor.yaw()), s = std::sin(sensor.yaw());
-      for (size_t i = 0; i < n; ++i) {
-        if (!scan.getScanRangeValidity(i)) continue;
-        const double r = scan.getScanRange(i);
-        if (r > options.max_insertion_range) continue;
-        const double a = -0.5 * scan.aperture + i * increment;
-        const double bx = c * std::cos(a) - s * std::sin(a), by = s * std::cos(a) + c * std::sin(a);  // the beam
+      for (const auto& [r, ca, sa] : returns) {
+        const double bx = c * ca - s * sa, by = s * ca + c * sa;  // the beam in the map frame
         const double hx = sensor.x() + r * bx, hy = sensor.y() + r * by;
         const int cx = grid->x2idx(hx), cy = grid->y2idx(hy);
         if (cx < 0 || cy < 0 || cx >= static_cast<int>(grid->getSizeX()) || cy >= static_cast<int>(grid->getSizeY())) {
           continue;
         }
-        HitSum& sum = hit_means[p][cellKey(*grid, cx, cy)];
+        HitSum& sum = hit_means[p][key(cx, cy)];
         sum.x += hx;
         sum.y += hy;
         sum.view_x -= bx;
