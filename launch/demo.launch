@@ -2,7 +2,8 @@
      The simulator (tunnel_accident), RBPF SLAM building /map, the topological graph of /map, navigation,
      vision (cars localized, approach nodes in /planner_graph) and the planner (RRN + RSN, idle until a task
      is posted on /planner/post_task), with a scripted waypoint tour of the tunnel that passes behind two
-     crashed cars and enters the first side room. Dialogue joins this file when it lands.
+     crashed cars and enters the first side room, and the operator dialogue (type to the robot with
+     `rosrun nifti_dialogue console`; it reports what it finds aloud and into ROS_HOME/nifti_voice).
      roslaunch launch/demo.launch rviz:=true   shows it in rviz/robot.rviz -->
 <launch>
   <arg name="world" default="tunnel_accident"/>
@@ -17,6 +18,7 @@
   <include file="$(dirname)/nav.launch"/>
   <include file="$(dirname)/vision.launch"/>
   <include file="$(dirname)/planner.launch"/>
+  <include file="$(dirname)/dialogue.launch"/>
 
   <!-- Waypoints in the odom frame (the robot's start pose); tuned for tunnel_accident. -->
   <node pkg="nifti_sim" type="teleop.py" name="waypoint_tour" output="screen">

@@ -8,6 +8,8 @@ add_message_files(FILES
   BearingDetection.msg
   BearingDetectionArray.msg
   Collision.msg
+  DialogueHistory.msg
+  DialogueTurn.msg
   GraphEdge.msg
   GraphNode.msg
   KnowledgeSnapshot.msg
@@ -28,6 +30,7 @@ add_service_files(FILES
   LearnInstance.srv
   PostTask.srv
   QueryKnowledge.srv
+  Recognize.srv
   SaveMap.srv)
 add_action_files(FILES
   ExecuteAction.action
