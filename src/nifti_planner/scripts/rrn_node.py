@@ -95,7 +95,9 @@ class RobotNode:
         rospy.Subscriber("localized_objects", LocalizedObjectArray, self.on_objects, queue_size=1)
         rospy.Subscriber("region_labels", RegionLabelMap, self.on_labels, queue_size=1)
         rospy.Subscriber("bearing_detections", BearingDetectionArray, self.on_detections, queue_size=5)
+        self.active_client = None  # the navigation action client of the action running now
         self.server = actionlib.SimpleActionServer("planner/execute_action", ExecuteActionAction, self.execute, False)
+        self.server.register_preempt_callback(self.cancel_active)
         self.server.start()
         rospy.Timer(rospy.Duration(self.snapshot_period), lambda _: self.publish_snapshot())
 
@@ -240,6 +242,13 @@ class RobotNode:
             self.server.publish_feedback(feedback)
 
         try:
+            with self.lock:
+                self.active_client = client
+            if self.server.is_preempt_requested():  # cancelled before the goal went out
+                client = None
+                result.outcome, result.reason, result.failure = ExecuteActionResult.PREEMPTED, "preempted", "preempted"
+                self.server.set_preempted(result, result.reason)
+                return
             client.send_goal(nav_goal, feedback_cb=on_feedback)
             self.status_seen[name] = rospy.get_time()
             rate = rospy.Rate(10)
@@ -266,6 +275,15 @@ class RobotNode:
         finally:
             with self.lock:
                 self.running = ""
+                self.active_client = None
+
+    def cancel_active(self):
+        """Preempt callback: cancel the navigation goal at once (a stop must reach the robot within 0.5 s),
+        not at the execute loop's next 10 Hz check."""
+        with self.lock:
+            client = self.active_client
+        if client is not None:
+            client.cancel_goal()
 
     def execute_perception(self, goal, result):
         if goal.action == "detect" and len(goal.arguments) != 1:

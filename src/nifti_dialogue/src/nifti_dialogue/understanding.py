@@ -278,6 +278,8 @@ class Conversation:
                     kind = ref.type or "object"
                     return _Clarify(f"Which {kind} do you mean: {describe_candidates(res.candidates)}?",
                                     res.candidates, index)
+                if not any(x in _MOTION_VERBS for x in w) and _side_of(text) is None:
+                    return _Clarify(f"What should I do with {answers.the(res.object)}?", [res.object], index)
                 return self._approach(w, text, res.object, kb)
         coordinates = _COORDINATES.search(text)
         if coordinates and re.search(r"\b(?:coordinates?|position|point|x|location|to)\b", text) \
