@@ -90,7 +90,23 @@ class DialogueNode:
         self.objects = None
         rospy.Timer(rospy.Duration(1.0 / max(0.1, float(p("~report_rate", 1.0)))), self.check_objects)
         self.publish_history()
+        threading.Thread(target=self.read_status, daemon=True).start()
         rospy.loginfo("dialogue: ready")
+
+    def read_status(self):
+        """The plan running when the node (re)starts, from planner/status: "stop" and "resume" know it."""
+        try:
+            rospy.wait_for_service("planner/status", timeout=30.0)
+            status = rospy.ServiceProxy("planner/status", GetPlannerStatus)()
+        except (rospy.ROSException, rospy.ServiceException) as error:
+            rospy.logwarn("dialogue: no planner status (%s); the running plan is learnt from planner/plan", error)
+            return
+        if status.has_current:
+            with self.lock:
+                known = self.plan is not None
+            if not known:
+                self.manager.own_plans.add(status.current.plan_id)  # running already: not announced as new
+                self.on_plan(status.current)
 
     # --- inputs ---------------------------------------------------------------------------------------
     def on_knowledge(self, msg):
@@ -127,7 +143,12 @@ class DialogueNode:
             if self.snapshot is None:
                 return
             plan = plan_state(self.plan) if self.plan is not None else None
-            kb = Knowledge.from_snapshot(self.snapshot, plan)
+            try:
+                kb = Knowledge.from_snapshot(self.snapshot, plan)
+            except (ValueError, TypeError, AttributeError) as error:  # keep what we knew
+                rospy.logwarn_throttle(10, "dialogue: knowledge snapshot %d not used: %s", self.snapshot.revision,
+                                       error)
+                return
             if self.start_region >= 0:
                 kb.start_region = self.start_region
             elif self.start_position is not None:

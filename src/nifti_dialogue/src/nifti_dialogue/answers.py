@@ -9,22 +9,9 @@ from . import describe
 __all__ = ["the", "objects", "count", "count_regions", "where", "where_all", "where_region", "where_start",
            "robot_position", "status", "plan_text"]
 
-_NUMBERS = {0: "no", 1: "one", 2: "two", 3: "three", 4: "four", 5: "five", 6: "six", 7: "seven", 8: "eight",
-            9: "nine", 10: "ten", 11: "eleven", 12: "twelve"}
-
-
 def the(obj):
     """'the red car', 'the container'."""
     return describe.object_phrase(obj, "the")
-
-
-def _n(n, noun):
-    word = _NUMBERS.get(n, str(n))
-    return f"{word} {noun}" if n == 1 else f"{word} {_plural(noun)}"
-
-
-def _plural(noun):
-    return noun + ("es" if noun.endswith(("s", "x")) else "s")
 
 
 def _matching(kb, ref):
@@ -48,11 +35,11 @@ def objects(kb, ref=None):
         return f"I have not seen any {_what(ref)} yet." if ref is not None and (ref.type or ref.color) \
             else "I have not found anything yet."
     counts = Counter(o.type for o in objs)
-    summary = _join([_n(n, t) for t, n in sorted(counts.items())])
+    summary = describe.join_words([describe.count_phrase(n, t) for t, n in sorted(counts.items())])
     items = [describe.object_phrase(o) + (f" in region {o.region}" if o.region is not None else "") for o in objs]
     if len(items) > 5:
         return f"I have seen {summary}."
-    return f"I have seen {summary}: {_join(items)}."
+    return f"I have seen {summary}: {describe.join_words(items)}."
 
 
 def count(kb, ref=None):
@@ -60,12 +47,12 @@ def count(kb, ref=None):
     what = _what(ref)
     if not objs:
         return f"I have not seen any {what}."
-    return f"I have seen {_n(len(objs), what)}."
+    return f"I have seen {describe.count_phrase(len(objs), what)}."
 
 
 def count_regions(kb):
     n = len(kb.regions)
-    return "I have no map regions yet." if n == 0 else f"My map has {_n(n, 'region')}."
+    return "I have no map regions yet." if n == 0 else f"My map has {describe.count_phrase(n, 'region')}."
 
 
 def where(kb, obj):
@@ -76,7 +63,7 @@ def where_all(kb, objs):
     """Where each of several objects of a type is: 'The red car is in region 4 and the blue car in region 6.'"""
     parts = [f"{describe.object_name(o, kb, objs)}" + (f" is in region {o.region}" if o.region is not None else
                                                          " is on the map") for o in objs]
-    text = _join(parts)
+    text = describe.join_words(parts)
     return text[:1].upper() + text[1:] + "."
 
 
@@ -125,10 +112,3 @@ def status(kb):
 
 def plan_text(task, arguments, kb):
     return describe.plan_phrase(task, list(arguments), kb)
-
-
-def _join(items):
-    items = list(items)
-    if len(items) <= 1:
-        return "".join(items)
-    return ", ".join(items[:-1]) + " and " + items[-1]

@@ -13,7 +13,7 @@ from .lexicon import number_words
 
 __all__ = ["spoken_distance", "compass", "object_phrase", "object_name", "spoken_id", "relative_phrase",
            "location_phrase", "where_sentence", "robot_sentence", "plan_phrase", "side_phrase",
-           "RELATE_WITHIN", "NEXT_TO"]
+           "plural", "count_phrase", "join_words", "sentence", "RELATE_WITHIN", "NEXT_TO"]
 
 RELATE_WITHIN = 15.0
 """m: an object is placed relative to the nearest other object within this distance, else to the start."""
@@ -222,6 +222,37 @@ def robot_sentence(kb) -> str:
 
 def _capital(text):
     return text[:1].upper() + text[1:]
+
+
+# --- words ------------------------------------------------------------------------------------------------
+_IRREGULAR = {"person": "people", "man": "men", "woman": "women", "box": "boxes", "bus": "buses", "people": "people"}
+
+
+def plural(noun) -> str:
+    """"cars", "boxes", "people"; a word already plural stays."""
+    if noun in _IRREGULAR:
+        return _IRREGULAR[noun]
+    return noun if noun.endswith("s") else noun + ("es" if noun.endswith(("x", "ch", "sh")) else "s")
+
+
+def count_phrase(n, noun) -> str:
+    """"no cars", "one car", "two cars", "13 cars"."""
+    word = "no" if n == 0 else (number_words(n) if n < 13 else str(n))
+    return f"{word} {noun if n == 1 else plural(noun)}"
+
+
+def join_words(items, last="and") -> str:
+    """"a, b and c" (or "a, b or c")."""
+    items = list(items)
+    if len(items) <= 1:
+        return "".join(items)
+    return ", ".join(items[:-1]) + f" {last} " + items[-1]
+
+
+def sentence(text) -> str:
+    """Capitalized, ending with a full stop unless it ends with ., ? or !."""
+    text = _capital(str(text).strip())
+    return text if text.endswith((".", "?", "!")) else text + "."
 
 
 # --- tasks --------------------------------------------------------------------------------------------------

@@ -10,6 +10,7 @@ import re
 from dataclasses import dataclass, field
 from typing import List, Optional
 
+from . import describe
 from .lexicon import (COLOR_SYNONYMS, COLORS, NUMBER_WORDS, OBJECT_TYPES, ORDINAL_WORDS, OTHER_THINGS, REGION_WORDS,
                       TYPE_WORDS, UNIT_WORDS, parse_number)
 
@@ -173,7 +174,7 @@ def resolve(ref, kb, last=None, selected=None, among=None):
     """The object `ref` names in `kb`. `last`: id of the last mentioned object (for "it"); `selected`: id of
     the object selected in the interface; `among`: restrict to these candidates (answering a clarification)."""
     if ref.unknown_type:
-        return Resolution(refusal=f"I cannot recognise {_plural(ref.unknown_type)}: I detect only "
+        return Resolution(refusal=f"I cannot recognise {describe.plural(ref.unknown_type)}: I detect only "
                                   f"{' and '.join(t + 's' for t in OBJECT_TYPES)}")
     if ref.object_id:
         obj = kb.object(ref.object_id)
@@ -207,7 +208,10 @@ def resolve(ref, kb, last=None, selected=None, among=None):
         coloured = [o for o in pool if o.color == ref.color]
         if not coloured:
             seen = sorted({o.color for o in pool if o.color})
-            have = f"; the {_plural(what)} I have seen are {_or(seen)}" if seen else ""
+            if not seen:
+                return Resolution(refusal=f"I cannot tell the colour of the {describe.plural(what)} I have seen; "
+                                          "say which one by its place or the order I found it")
+            have = f"; the {describe.plural(what)} I have seen are {_or_words(seen)}" if seen else ""
             return Resolution(refusal=f"I have not seen a {ref.color} {what}{have}")
         pool = coloured
     if ref.region is not None:
@@ -230,7 +234,7 @@ def resolve(ref, kb, last=None, selected=None, among=None):
         if ref.ordinal == -1:
             return Resolution(object=ordered[-1])
         if ref.ordinal > len(ordered):
-            return Resolution(refusal=f"I have seen only {_count(len(ordered), what)}")
+            return Resolution(refusal=f"I have seen only {describe.count_phrase(len(ordered), what)}")
         return Resolution(object=ordered[ref.ordinal - 1])
 
     anchor_xy, anchor_obj = None, None
@@ -282,7 +286,7 @@ def describe_candidates(candidates):
         for i, o in enumerate(candidates):
             where = f" in region {o.region}" if o.region is not None else ""
             options.append(f"the {ordinal.get(i + 1, str(i + 1) + 'th')} one{where}")
-    return _or(options)
+    return _or_words(options)
 
 
 def _on_robot_side(robot, obj, side):
@@ -294,20 +298,5 @@ def _side_words(side):
     return {"left": "on my left", "right": "on my right", "ahead": "ahead of me", "behind": "behind me"}[side]
 
 
-def _plural(word):
-    if word.endswith("s") and word not in ("bus",):
-        return word
-    irregular = {"person": "people", "man": "men", "woman": "women", "box": "boxes", "bus": "buses"}
-    return irregular.get(word, word + "s")
-
-
-def _count(n, what):
-    numbers = {1: "one", 2: "two", 3: "three", 4: "four", 5: "five", 6: "six", 7: "seven", 8: "eight", 9: "nine"}
-    return f"{numbers.get(n, str(n))} {what if n == 1 else _plural(what)}"
-
-
-def _or(options):
-    options = list(options)
-    if len(options) <= 1:
-        return "".join(options)
-    return ", ".join(options[:-1]) + " or " + options[-1]
+def _or_words(options):
+    return describe.join_words(options, "or")

@@ -13,7 +13,7 @@ import re
 from dataclasses import dataclass, field
 from typing import List, Optional
 
-from . import answers
+from . import answers, describe
 from .lexicon import (DEFAULT_SMALL_MOVE, DIRECTION_WORDS, FILLER_PHRASES, OTHER_THINGS, SIDE_WORDS, UNIT_WORDS,
                       normalize_words, parse_number)
 from .referring import describe_candidates, find_region, parse_reference, resolve
@@ -395,7 +395,7 @@ class Conversation:
             return Interpretation(utterance, "query", query="objects", say=answers.objects(kb, None))
         refusal = next((r for r in results if isinstance(r, _Refuse)), None)
         if refusal is not None:
-            return Interpretation(utterance, "refuse", say=_sentence("Sorry, " + refusal.reason), reason=refusal.reason)
+            return Interpretation(utterance, "refuse", say=describe.sentence("Sorry, " + refusal.reason), reason=refusal.reason)
         clarify = next((r for r in results if isinstance(r, _Clarify)), None)
         if clarify is not None:
             return Interpretation(utterance, "clarify", say=clarify.question, reason="ambiguous reference"
@@ -410,7 +410,8 @@ class Conversation:
                 t = tasks[0]
                 return Interpretation(utterance, "task", task=t.task, arguments=t.arguments, say=t.say,
                                       interrupt=interrupt, mentioned=t.mentioned)
-            say = "I will " + _and([t.say[len("I will "):].rstrip(".") for t in tasks]) + "."
+            say = "I will " + describe.join_words([t.say[len("I will "):].rstrip(".") for t in tasks],
+                                                  "and then") + "."
             return Interpretation(utterance, "sequence", tasks=[{"task": t.task, "arguments": t.arguments}
                                                                  for t in tasks], say=say, interrupt=interrupt,
                                   mentioned=[m for t in tasks for m in t.mentioned])
@@ -474,7 +475,7 @@ class Conversation:
                 res = resolve(ref, kb, None, selected, among=clarify.candidates)
                 if res.refusal:
                     self.pending = pending
-                    return Interpretation(utterance, "clarify", say=_sentence(res.refusal) + " " + clarify.question,
+                    return Interpretation(utterance, "clarify", say=describe.sentence(res.refusal) + " " + clarify.question,
                                           reason="ambiguous reference", mentioned=[o.id for o in clarify.candidates])
                 if res.candidates:
                     self.pending = {**pending, "clarify": _Clarify(
@@ -512,7 +513,7 @@ class Conversation:
         self.interrupted = (task, list(arguments))
 
     def _refuse(self, utterance, reason):
-        return Interpretation(utterance, "refuse", say=_sentence("Sorry, " + reason), reason=reason)
+        return Interpretation(utterance, "refuse", say=describe.sentence("Sorry, " + reason), reason=reason)
 
 
 def interpret(text, kb, point=None, selected=None, params=None):
@@ -675,13 +676,3 @@ def _num(x):
 
 def _a(word):
     return "an" if word[:1] in "aeiou" else "a"
-
-
-def _and(items):
-    return items[0] if len(items) == 1 else ", ".join(items[:-1]) + " and then " + items[-1]
-
-
-def _sentence(text):
-    text = text.strip()
-    text = text[:1].upper() + text[1:]
-    return text if text.endswith((".", "?", "!")) else text + "."

@@ -1,6 +1,7 @@
 #!/usr/bin/env python3
 """rostest (evaluation node), the whole stack in tunnel_accident through the operator dialogue: typed
-"explore the area and tell me what you find" starts an explore plan and the robot drives; once the crashed
+"explore the area and tell me what you find" starts an explore plan and the robot drives (after malformed
+turns, each refused with a reason); once the crashed
 car ahead (car_1 of the world) is localized and the robot drives, "stop" stops it within 0.5 s; "go behind the
 car" (answered with the selected object if the robot asks which car) gives an approach plan that ends at the
 car's back approach node; and the robot has spoken a report about a car, kept as a WAV in the voice node's
@@ -88,6 +89,12 @@ class DialogueCheck(unittest.TestCase):
     def test_dialogue_mission(self):
         self.wait(lambda: self.operator.get_num_connections() > 0, 60, "no dialogue node")
         self.wait(lambda: "snapshot" in self.latest and self.latest["snapshot"].robot_pose_known, 90, "no knowledge")
+
+        for bad in ("\x00shell('touch /tmp/nifti_dialogue_owned').", "x" * 5000, "go to the car \u00e9\u00e9", ""):
+            reply = self.say(bad)  # refused with a reason; the node answers the next turn
+            self.assertEqual(reply.kind, RobotTurn.ERROR, reply.text)
+            self.assertTrue(reply.text.startswith("Sorry"), reply.text)
+        self.assertFalse(os.path.exists("/tmp/nifti_dialogue_owned"))
 
         reply = self.say("explore the area and tell me what you find")
         self.assertEqual(reply.kind, RobotTurn.ANSWER, reply.text)
