@@ -245,7 +245,6 @@ class RobotNode:
             with self.lock:
                 self.active_client = client
             if self.server.is_preempt_requested():  # cancelled before the goal went out
-                client = None
                 result.outcome, result.reason, result.failure = ExecuteActionResult.PREEMPTED, "preempted", "preempted"
                 self.server.set_preempted(result, result.reason)
                 return

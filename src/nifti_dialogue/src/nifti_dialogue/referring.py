@@ -148,7 +148,8 @@ def parse_reference(words):
         elif w in PRONOUNS and not ref.type_word:
             if w in ("that", "this") and i + 1 < len(words) and words[i + 1] not in ("one", "object", "thing"):
                 continue  # "that point", "this place": not an object
-            if w == "one" and (i + 1 < len(words) and words[i + 1] in UNIT_WORDS
+            if w == "one" and (i + 1 < len(words) and (words[i + 1] in UNIT_WORDS or words[i + 1:i + 3] == ["and", "a"]
+                                                       or words[i + 1] == "point")
                                or i > 0 and (words[i - 1] in NUMBER_WORDS or words[i - 1].isdigit()
                                              or words[i - 1] in REGION_WORDS)):
                 continue  # "one metre", "thirty one", "room one": a number
@@ -183,7 +184,7 @@ def resolve(ref, kb, last=None, selected=None, among=None):
         if not ref.type:
             return Resolution(refusal=f"I know no object called {ref.object_id}")
     if ref.pronoun and not ref.narrowing:
-        for oid in ((selected, last) if ref.selected or ref.type_word in ("this", "that") else (selected, last)):
+        for oid in (selected, last):  # the object selected in the interface first, then the last mentioned
             obj = kb.object(oid) if oid else None
             if obj is not None and (ref.type is None or obj.type == ref.type):
                 return Resolution(object=obj)
@@ -267,7 +268,7 @@ def resolve(ref, kb, last=None, selected=None, among=None):
 
     if len(pool) == 1:
         return Resolution(object=pool[0])
-    chosen = next((o for o in pool if o.id in (selected, last) and o.id == selected), None)
+    chosen = next((o for o in pool if o.id == selected), None)
     if chosen is None and ref.pronoun:
         chosen = next((o for o in pool if o.id == last), None)
     if chosen is not None:

@@ -530,8 +530,8 @@ _CAN_ANSWER = "ask me what I have seen, how many cars I found, where something i
 def _strip_fillers(words):
     text = " " + " ".join(words) + " "
     for phrase in FILLER_PHRASES:
-        text = text.replace(" " + phrase + " ", " ")
-        text = text.replace(" " + phrase + " ", " ")
+        while " " + phrase + " " in text:  # "please please": each occurrence
+            text = text.replace(" " + phrase + " ", " ")
     return text.split()
 
 
@@ -617,8 +617,6 @@ def _direction_of(w):
         if x in DIRECTION_WORDS and not (x == "back" and not _has_distance(w) and not re.search(
                 r"\b(?:move|drive|step|roll|reverse|go back a|back off)\b", text)):
             return DIRECTION_WORDS[x]
-    if re.search(r"\bturn (?:around|round)\b", text):
-        return None
     return None
 
 
