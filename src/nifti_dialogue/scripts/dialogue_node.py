@@ -21,7 +21,6 @@ click this close to a candidate answers "which one?"), ~service_timeout 5.0 s, ~
 import threading
 
 import rospy
-from diagnostic_msgs.msg import KeyValue  # noqa: F401  (KnowledgeSnapshot attributes)
 
 from nifti_dialogue.kb import Knowledge, objects_from_msgs, plan_state
 from nifti_dialogue.manager import DialogueManager

@@ -59,10 +59,14 @@ class DialogueManager:
                 self.say(result.say, _KIND_OF[result.kind])
             return result
 
-    def _stop(self):
+    def _interrupt(self, reason):
+        """Interrupt the running plan, remembered for "resume"; (ok, message) from the planner."""
         if self.running is not None:
             self.conversation.note_interrupted(self.running[1], self.running[2])
-        ok, message = self.planner.interrupt("stopped by the operator")
+        return self.planner.interrupt(reason)
+
+    def _stop(self):
+        ok, message = self._interrupt("stopped by the operator")
         if ok:
             self.say("Stopping.", ANSWER)
         else:
@@ -71,7 +75,7 @@ class DialogueManager:
 
     def _post(self, tasks, said, interrupt):
         if interrupt:
-            self._stop_quietly()
+            self._interrupt("replaced by the operator's new task")
         for i, (task, arguments) in enumerate(tasks):
             accepted, plan_id, reason = self.planner.post(task, list(arguments))
             if not accepted:
@@ -82,11 +86,6 @@ class DialogueManager:
             self.own_plans.add(plan_id)
         self.say(said, ANSWER)
         return True
-
-    def _stop_quietly(self):
-        if self.running is not None:
-            self.conversation.note_interrupted(self.running[1], self.running[2])
-        self.planner.interrupt("replaced by the operator's new task")
 
     # --- the planner and perception ---------------------------------------------------------------------
     def on_plan(self, plan):

@@ -483,9 +483,6 @@ class Conversation:
                     return Interpretation(utterance, "clarify", say=self.pending["clarify"].question,
                                           reason="ambiguous reference", mentioned=[o.id for o in res.candidates])
                 chosen = res.object
-        if pending.get("query"):
-            return Interpretation(utterance, "query", query="where", say=answers.where(kb, chosen),
-                                  mentioned=[chosen.id])
         clauses = _split_clauses(pending["words"])
         if _QUERY_START.match(" ".join(clauses[clarify.clause])):
             return Interpretation(utterance, "query", query="where", say=answers.where(kb, chosen),
