@@ -1,7 +1,8 @@
 #!/usr/bin/env python3
 """Spoken command benchmark: the commands of src/nifti_dialogue/test/data/asr_commands.yaml synthesized with
-espeak-ng (several voices and speeds, native 22050 Hz so that resampling is exercised), clean and with white or
-pink noise at 10 dB SNR, recognized with the grammar of the file's knowledge, then interpreted.
+espeak-ng (three voices, two speeds, native 22050 Hz so that resampling is exercised), every one clean and, for
+one of the two speeds in turn, with white or pink noise at 10 dB SNR; recognized with the grammar of the file's
+knowledge, then interpreted. Out-of-grammar sentences are synthesized clean in every voice and speed.
 
     source devel/setup.bash && .venv/bin/python tests/bench/dialogue_asr.py [--json PATH] [--out DIR]
 
@@ -15,6 +16,8 @@ Figures (flat keys, `run_asr_bench()` returns them):
   asr_oog_rejection          out-of-grammar sentences (clean) not accepted
   asr_realtime_factor        recognition time / audio duration (per worker process, 2 workers)
   asr_commands, asr_utterances   distinct commands, recognized command utterances
+  asr_intent_accuracy_<voice>_clean / _noisy   the same per voice
+  asr_reference_mismatches   commands whose typed text the understanding does not read as the file expects
 "Kind and task": the kind, and its task (task), its list of tasks (sequence), its control (control) or its
 query type (query). SNR = 10 log10(P_speech / P_noise), powers over the whole clean utterance.
 With --out DIR the WAV files and one JSON line per utterance (results.jsonl) are kept there.
@@ -22,7 +25,6 @@ With --out DIR the WAV files and one JSON line per utterance (results.jsonl) are
 import argparse
 import json
 import multiprocessing
-import os
 import re
 import shutil
 import subprocess
@@ -185,11 +187,13 @@ def run_asr_bench(out_dir=None, voices=VOICES, speeds=SPEEDS, commands_path=COMM
     try:
         jobs = []
         for i, c in enumerate(commands):
-            for voice in voices:
-                for speed in speeds:
+            for v, voice in enumerate(voices):
+                for s, speed in enumerate(speeds):
+                    # noisy copies of one speed per voice and command, in turn: every voice and speed is
+                    # heard in noise, at half the cost
                     jobs.append(dict(name="c%02d_%s_%d" % (i, re.sub(r"\W", "", voice), speed), text=c["text"],
-                                     command=i, voice=voice, speed=speed, noisy=True, oog=False,
-                                     seed=len(jobs), dir=work))
+                                     command=i, voice=voice, speed=speed, noisy=(i + v) % len(speeds) == s,
+                                     oog=False, seed=len(jobs), dir=work))
         for i, text in enumerate(out_of_grammar):
             for voice in voices:
                 for speed in speeds:
@@ -255,11 +259,15 @@ def figures(rows, commands, expected):
         "asr_realtime_factor": round(sum(r["seconds_processing"] for r in rows) / audio, 4) if audio else None,
         "asr_commands": len(commands),
         "asr_utterances": len(cmd),
-        "asr_voices": sorted({r["voice"] for r in rows}),
-        "asr_speeds": sorted({r["speed"] for r in rows}),
+        "asr_voices": ",".join(sorted({r["voice"] for r in rows})),
+        "asr_speeds": ",".join(str(v) for v in sorted({r["speed"] for r in rows})),
         "asr_snr_db": SNR_DB,
         "asr_audio_seconds": round(audio, 1),
     }
+    for voice in sorted({r["voice"] for r in cmd}):
+        key = "asr_intent_accuracy_" + re.sub(r"\W+", "_", voice)
+        out[key + "_clean"] = rate([r for r in clean if r["voice"] == voice], "intent_ok")
+        out[key + "_noisy"] = rate([r for r in noisy if r["voice"] == voice], "intent_ok")
     # Commands whose typed text the understanding reads differently from the file's expectation.
     mismatched = []
     for c, e in zip(commands, expected):
@@ -267,7 +275,8 @@ def figures(rows, commands, expected):
         want = c.get("task") or c.get("control")
         if kind != c["kind"] or (want is not None and key != want):
             mismatched.append(c["text"])
-    out["asr_reference_mismatches"] = mismatched
+    out["asr_reference_mismatches"] = len(mismatched)
+    out["asr_reference_mismatch_texts"] = " | ".join(mismatched)
     return out
 
 

@@ -4,7 +4,8 @@ ROS-free; needs pocketsphinx only for its bundled pronunciation dictionary (cmud
 (no word check then). The grammar is phrase-based: an utterance is an optional opening ("please", "can
 you"), one content phrase and an optional closing. Content is a task or a sequence of two tasks ("go to the
 red car and then explore"), a control ("stop"), a query ("where is the red car") or a clarification answer
-("the second one"). Tasks are verb phrases over noun phrases (objects, regions, sides, distances).
+("the second one"). Tasks are verb phrases over noun phrases (objects, regions, sides, distances). Rare
+phrases carry JSGF weights (`PRIORS`) below their plain alternative.
 
 What comes from the knowledge: the colours of its objects, the words of its object types (the lexicon's
 TYPE_WORDS for each type, and the detectors' OBJECT_TYPES always, so that "how many cars have you seen"

@@ -1,18 +1,20 @@
 """Spoken command recognition: pocketsphinx constrained by the command grammar of the current knowledge.
 
 ROS-free. `read_wav` turns WAV bytes or a file (any sample rate and channel count; 8/16/24/32-bit PCM or
-32/64-bit float) into 16 kHz mono int16. `Recognizer.recognize` decodes it twice: with the grammar
-(`grammar.build_grammar`), which gives the text, and with a free phone loop (the model's phone language
-model), which gives the best acoustic score any phone sequence reaches on the same audio.
+32/64-bit float) into 16 kHz mono int16. `Recognizer.recognize` checks that the audio holds speech at all
+(`speech_seconds`), reduces stationary noise (`reduce_noise`), pads it with silence and decodes it twice: with
+the grammar (`grammar.build_grammar`), which gives the text, and with a free phone loop (a grammar of any
+sequence of the model's 39 phones, same acoustic model and search), which gives the best acoustic score a
+phone sequence reaches on the same audio.
 
 Confidence: for every word of the grammar hypothesis, the acoustic log-likelihood per frame of the grammar
 path minus that of the phone loop over the word's frames (<= 0 in theory: the phone loop is free to follow the
-audio, the grammar is not). Speech the grammar covers stays close to the phone loop; speech forced into the
-grammar (out-of-grammar words, noise) falls far below. The utterance score is a mix of the mean over words
-and the worst word (`WORST_WORD_WEIGHT`), mapped to [0, 1] by a logistic function (`CONFIDENCE_CENTER`,
-`CONFIDENCE_SCALE`, fitted on espeak-ng speech, see doc_speech.md). A result is accepted when the text is a
-complete sentence of the grammar (a search ending outside a final state returns a fragment) and its
-confidence is at least `min_confidence`.
+audio, the grammar is not; clipped at 0). Speech the grammar covers stays close to the phone loop; speech
+forced into the grammar (out-of-grammar words) falls far below. The utterance score is
+(1 - WORST_WORD_WEIGHT) x the mean over words + WORST_WORD_WEIGHT x the worst word, mapped to [0, 1] by
+1 / (1 + exp(-(score - CONFIDENCE_CENTER) / CONFIDENCE_SCALE)), fitted on espeak-ng speech (doc_speech.md).
+A result is accepted when the text is a complete sentence of the grammar (a search that ends outside a final
+state returns a fragment) and its confidence is at least `min_confidence`.
 """
 import io
 import logging
@@ -27,21 +29,20 @@ import numpy as np
 
 from . import grammar as command_grammar
 
-__all__ = ["AudioError", "Result", "Recognizer", "read_wav", "to_16k_mono", "SAMPLE_RATE",
-           "DEFAULT_MIN_CONFIDENCE"]
+__all__ = ["AudioError", "Result", "Recognizer", "read_wav", "to_16k_mono", "reduce_noise", "speech_seconds",
+           "SAMPLE_RATE", "DEFAULT_MIN_CONFIDENCE"]
 
 log = logging.getLogger(__name__)
 
 SAMPLE_RATE = 16000
-FRAME_RATE = 100  # pocketsphinx frames per second
 DEFAULT_MIN_CONFIDENCE = 0.5
-"""Tuned on the espeak-ng bench (doc_speech.md): the logistic's centre sits between in-grammar commands
-and out-of-grammar speech, so 0.5 is the balanced threshold."""
+"""Accept at confidence 0.5, i.e. at the score CONFIDENCE_CENTER (doc_speech.md: chosen on espeak-ng voices
+that the benchmark does not use)."""
 
-# Confidence model (see module docstring); per-frame natural-log likelihood ratios.
-CONFIDENCE_CENTER = -4.6
+# Confidence model (module docstring). Scores are log-likelihood ratios in nats per frame (10 ms).
+CONFIDENCE_CENTER = -3.6
 CONFIDENCE_SCALE = 0.5
-WORST_WORD_WEIGHT = 0.5
+WORST_WORD_WEIGHT = 0.25
 
 # pocketsphinx settings. bestpath off: its lattice pass doubled the decoding time for no better text. Wider
 # beams than the defaults: with the default word beam a long grammar path is often pruned before it ends.
@@ -53,7 +54,11 @@ SCORE_SHIFT = 1024.0
 _ARPABET = ("AA AE AH AO AW AY B CH D DH EH ER EY F G HH IH IY JH K L M N NG OW OY P R S SH T TH UH UW V W Y Z "
             "ZH").split()
 
-COMFORT_NOISE = False
+NOISE_OVERSUBTRACTION = 4.0
+NOISE_FLOOR = 0.2
+NOISE_FRAMES_FRACTION = 0.15
+"""Noise reduction (`reduce_noise`) settings: on the espeak-ng bench with 10 dB white and pink noise they
+raised the intent accuracy of noisy speech by about 6 points and left clean speech as it was."""
 PAD_SECONDS = 0.3
 """Silence added before and after the audio: the decoder needs some at both ends, and push-to-talk cuts it."""
 DITHER = 32.0
@@ -61,7 +66,12 @@ DITHER = 32.0
 or gated microphones breaks pocketsphinx's noise and energy estimates."""
 MIN_PEAK = 100
 """Audio whose absolute peak is below this (int16) is silence: nothing to recognize."""
-MIN_SPEECH_SECONDS = 0.15
+MIN_SPEECH_SECONDS = 0.18
+SPEECH_MARGIN_DB = 6.0
+"""Audio with less than MIN_SPEECH_SECONDS of 20 ms frames SPEECH_MARGIN_DB above its noise floor (the 10th
+percentile of frame energies) holds no speech: steady noise, hum or silence. Forced through the grammar, steady
+noise matches fricative words ("the tenth") about as well as the phone loop does, so the confidence alone
+cannot reject it."""
 MAX_SECONDS = 30.0
 
 
@@ -187,6 +197,41 @@ def _as_float(data):
     raise AudioError("unsupported sample type %s" % data.dtype)
 
 
+def speech_seconds(samples):
+    """Seconds of 20 ms frames at least SPEECH_MARGIN_DB above the audio's noise floor."""
+    frame = SAMPLE_RATE // 50
+    n = len(samples) // frame
+    if n == 0:
+        return 0.0
+    energy = 10.0 * np.log10(np.mean(np.asarray(samples[: n * frame], np.float64).reshape(n, frame) ** 2, axis=1)
+                             + 1.0)
+    return float(np.sum(energy > np.percentile(energy, 10) + SPEECH_MARGIN_DB)) * frame / SAMPLE_RATE
+
+
+def reduce_noise(samples, oversubtraction=None, floor=None):
+    """Spectral subtraction against stationary noise (fans, motors, hiss): the noise power spectrum is the mean
+    of the quietest NOISE_FRAMES_FRACTION of 32 ms frames; each bin keeps max(1 - a N / P, floor) of its
+    power. Clean audio (a quiet noise floor) passes unchanged but for rounding. int16 in, int16 out."""
+    from scipy.signal import istft, stft
+
+    a = NOISE_OVERSUBTRACTION if oversubtraction is None else oversubtraction
+    b = NOISE_FLOOR if floor is None else floor
+    x = np.asarray(samples, np.float64).reshape(-1)
+    if len(x) < 2048:
+        return np.asarray(samples, np.int16).reshape(-1)
+    _, _, spectrum = stft(x, SAMPLE_RATE, nperseg=512, noverlap=384)
+    power = np.abs(spectrum) ** 2
+    energy = power.sum(axis=0)
+    quiet = energy <= np.percentile(energy, 100.0 * NOISE_FRAMES_FRACTION)
+    noise = power[:, quiet].mean(axis=1, keepdims=True)
+    gain = np.maximum(1.0 - a * noise / np.maximum(power, 1e-12), b)
+    _, y = istft(spectrum * np.sqrt(gain), SAMPLE_RATE, nperseg=512, noverlap=384)
+    y = y[: len(x)]
+    if len(y) < len(x):
+        y = np.concatenate([y, np.zeros(len(x) - len(y))])
+    return np.clip(np.round(y), -32768, 32767).astype(np.int16)
+
+
 # --- recognizer ------------------------------------------------------------------------------------------
 class Recognizer:
     """Grammar-constrained recognizer with a confidence; thread-safe (one decode at a time)."""
@@ -250,19 +295,21 @@ class Recognizer:
 
     # recognition -----------------------------------------------------------------------------------------
     def recognize(self, audio):
-        """Result for `audio`: WAV bytes, a WAV path, or 16 kHz mono int16 samples (numpy). Unreadable WAV
-        data raises AudioError; silence or noise gives an empty, not accepted result."""
+        """Result for `audio`: WAV bytes, a WAV path or file object, or samples at 16 kHz (numpy: int16, or
+        float in [-1, 1]; frames x channels are mixed down). Data that is not a WAV file raises AudioError;
+        no bytes at all, silence or noise give an empty, not accepted result with confidence 0."""
         if isinstance(audio, np.ndarray):
-            samples = np.asarray(audio)
-            if samples.dtype != np.int16:
-                samples = to_16k_mono(samples, SAMPLE_RATE)
+            samples = audio if audio.dtype == np.int16 and audio.ndim == 1 else to_16k_mono(audio, SAMPLE_RATE)
+        elif isinstance(audio, (bytes, bytearray, memoryview)) and len(audio) == 0:
+            return Result()
         else:
             samples = read_wav(audio)
         samples = samples.reshape(-1)[: int(MAX_SECONDS * SAMPLE_RATE)]
         duration = len(samples) / SAMPLE_RATE
-        if len(samples) < MIN_SPEECH_SECONDS * SAMPLE_RATE or int(np.abs(samples.astype(np.int32)).max()) < MIN_PEAK:
+        if len(samples) < MIN_SPEECH_SECONDS * SAMPLE_RATE or int(np.abs(samples.astype(np.int32)).max()) < MIN_PEAK \
+                or speech_seconds(samples) < MIN_SPEECH_SECONDS:
             return Result(duration=duration)
-        padded = self._padded(samples)
+        padded = self._padded(reduce_noise(samples) if NOISE_OVERSUBTRACTION > 0 else samples)
         with self._lock:
             words = self._decode_words(self._decoder, padded)
             if not words:
@@ -279,19 +326,10 @@ class Recognizer:
 
     @staticmethod
     def _padded(samples):
-        """The samples with PAD_SECONDS of "comfort noise" before and after (white noise at the level of the
-        quietest part of the audio, so that the decoder's noise estimate sees no step), and dither."""
-        rng = np.random.default_rng(12345)
-        x = samples.astype(np.float64)
-        n_pad = int(PAD_SECONDS * SAMPLE_RATE)
-        frame = SAMPLE_RATE // 50
-        frames = x[: len(x) // frame * frame].reshape(-1, frame)
-        floor = float(np.sqrt(np.percentile(np.mean(frames ** 2, axis=1), 10))) if len(frames) else 0.0
-        if not COMFORT_NOISE:
-            floor = 0.0
-        pad = lambda: rng.normal(0.0, floor, n_pad)  # noqa: E731
-        x = np.concatenate([pad(), x, pad()])
-        x += rng.normal(0.0, DITHER, x.shape)
+        """The samples with PAD_SECONDS of silence before and after, and dither (fixed seed: reproducible)."""
+        pad = np.zeros(int(PAD_SECONDS * SAMPLE_RATE), np.float64)
+        x = np.concatenate([pad, samples.astype(np.float64), pad])
+        x += np.random.default_rng(12345).normal(0.0, DITHER, x.shape)
         return np.clip(np.round(x), -32768, 32767).astype(np.int16)
 
     @staticmethod
@@ -338,9 +376,12 @@ def _confidence_details(words, phones):
         ratios.append((word, (score - phone_per_frame[start:end + 1].sum()) / frames, frames))
     if not ratios:
         return {"confidence": 0.0, "words": []}
+    # A ratio above 0 means the phone loop missed a better path there: clipped, so that one long word that
+    # swallowed noise cannot carry the rest. Mean over words, not frames, for the same reason.
+    clipped = [min(r, 0.0) for _, r, _ in ratios]
     total_frames = sum(f for _, _, f in ratios)
-    mean = sum(r * f for _, r, f in ratios) / total_frames
-    worst = min(r for _, r, _ in ratios)
+    mean = sum(clipped) / len(clipped)
+    worst = min(clipped)
     score = (1.0 - WORST_WORD_WEIGHT) * mean + WORST_WORD_WEIGHT * worst
     confidence = 1.0 / (1.0 + math.exp(-(score - CONFIDENCE_CENTER) / CONFIDENCE_SCALE))
     return {"confidence": round(confidence, 4), "mean_ratio": round(mean, 3), "worst_ratio": round(worst, 3),

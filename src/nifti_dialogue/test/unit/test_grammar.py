@@ -1,6 +1,7 @@
 """The speech grammar: built from the knowledge's vocabulary, phrase-based, parsed by pocketsphinx, every
 word in the dictionary, regenerated only when the vocabulary changes."""
 import logging
+import re
 from pathlib import Path
 
 import pytest
@@ -113,7 +114,8 @@ def test_phrase_based_rules():
     uses = {name: sum("<%s>" % name in alt for alts in rules.values() for alt in alts) for name in rules}
     assert uses["object"] >= 8 and uses["region"] >= 5 and uses["distance"] >= 3 and uses["color"] >= 4
     assert {"opening", "closing", "task", "query", "control", "answer", "relation", "side_of"} <= set(rules)
-    assert rules[grammar.ROOT_RULE] and len(rules[grammar.ROOT_RULE]) == 1
+    assert len(rules[grammar.ROOT_RULE]) == 1
+    assert set(re.findall(r"<(\w+)>", rules[grammar.ROOT_RULE][0])) == {"NULL", "opening", "content", "closing"}
 
 
 def test_benchmark_commands_are_in_their_grammar(decoder):
