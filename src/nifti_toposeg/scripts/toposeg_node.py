@@ -8,7 +8,6 @@ When the nodelet reports at least ~obs_threshold m^2 of changed free nodes since
 latest map is re-segmented; region ids stay stable. Parameters: every field of
 nifti_toposeg.SegmentationParams as ~<name> (documented there and in the README), plus ~marker_cell (0.25 m).
 """
-import colorsys
 import dataclasses
 import threading
 import time
@@ -22,6 +21,7 @@ from visualization_msgs.msg import Marker, MarkerArray
 
 from nifti_msgs.msg import GraphEdge, GraphNode, MapNodes, RegionLabelMap, TopologicalGraph
 from nifti_toposeg import IncrementalSegmenter, SegmentationParams
+from nifti_toposeg.colors import region_rgb
 
 
 def params_from_ros():
@@ -39,9 +39,8 @@ def params_from_ros():
 
 
 def region_color(region_id, alpha=1.0):
-    """A distinct, stable colour per region id (golden-ratio hue walk)."""
-    r, g, b = colorsys.hsv_to_rgb((region_id * 0.618034) % 1.0, 0.65, 0.95)
-    return ColorRGBA(r, g, b, alpha)
+    """The region's colour (nifti_toposeg.colors) as a marker colour."""
+    return ColorRGBA(*region_rgb(region_id), alpha)
 
 
 def grid_array(msg):

@@ -1,0 +1,197 @@
+#!/usr/bin/env python3
+"""rostest (evaluation node): the OCU page in headless chromium over the whole stack in tunnel_accident.
+Requests without the token get 403; the map canvas shows the walls of /map dark on light free space and the
+robot at its pose; the camera image updates; typing "explore" starts an explore plan that the plan panel
+shows; a map click alone makes a go_here plan that drives the robot to the point; Stop, clicked while the
+robot drives, gives a zero /cmd_vel within 0.5 s. The page logs no errors. Screenshots:
+$ROS_TEST_RESULTS_DIR/nifti_ocu/screenshots/."""
+import math
+import os
+import threading
+import time
+import unittest
+import urllib.error
+import urllib.request
+
+import numpy as np
+import rospkg
+import rospy
+import rostest
+from geometry_msgs.msg import Twist
+from nav_msgs.msg import OccupancyGrid, Odometry
+from rospy.numpy_msg import numpy_msg
+
+from nifti_msgs.msg import Plan
+from nifti_ocu.browser import OcuBrowser
+
+STOP_WITHIN = 0.5      # s, from the click on Stop to a zero velocity command that stays
+GOAL_TOLERANCE = 1.0   # m, the robot "is there"
+TARGETS = ((6.0, 0.0), (2.0, 0.0))  # free tunnel floor near the start (map frame = the start pose)
+
+
+def luma(rgba):
+    r, g, b = rgba[:3]
+    return 0.299 * r + 0.587 * g + 0.114 * b
+
+
+class OcuCheck(unittest.TestCase):
+    def setUp(self):
+        self.lock = threading.Lock()
+        self.plans, self.odom, self.commands, self.latest = {}, [], [], {}
+        rospy.Subscriber("/planner/plan", Plan, self.on_plan)
+        rospy.Subscriber("/map", numpy_msg(OccupancyGrid), lambda m: self.latest.update(map=m), queue_size=1,
+                         buff_size=1 << 24)
+        rospy.Subscriber("/odom", Odometry, self.on_odom)
+        rospy.Subscriber("/cmd_vel", Twist, lambda m: self.commands.append(
+            (rospy.get_time(), m.linear.x == 0.0 and m.angular.z == 0.0)))
+        self.url, self.token = rospy.get_param("~url"), rospy.get_param("~token")
+        self.shots = os.path.join(rospkg.get_test_results_dir(), "nifti_ocu", "screenshots")
+        os.makedirs(self.shots, exist_ok=True)
+
+    def on_plan(self, msg):
+        with self.lock:
+            self.plans[msg.plan_id] = msg
+
+    def on_odom(self, msg):
+        with self.lock:
+            p = msg.pose.pose.position
+            self.odom.append((msg.header.stamp.to_sec(), abs(msg.twist.twist.linear.x), p.x, p.y))
+            del self.odom[:-400]
+
+    def wait(self, predicate, timeout, what):
+        deadline = time.monotonic() + timeout
+        while time.monotonic() < deadline and not rospy.is_shutdown():
+            value = predicate()
+            if value:
+                return value
+            time.sleep(0.1)
+        self.fail("%s within %.0f s" % (what, timeout))
+
+    def running(self, task, newer_than=0):
+        with self.lock:
+            return next((p for i, p in self.plans.items() if i > newer_than and p.task.task == task
+                         and p.status == Plan.RUNNING), None)
+
+    def latest_plan_id(self):
+        with self.lock:
+            return max(self.plans, default=0)
+
+    def robot(self):
+        with self.lock:
+            return self.odom[-1] if self.odom else None
+
+    def shot(self, browser, name):
+        path = os.path.join(self.shots, name + ".png")
+        browser.screenshot(path)
+        rospy.loginfo("ocu_check: screenshot %s", path)
+
+    def test_token_is_required(self):
+        for path in ("", "?token=wrong", "ws", "static/js/main.js"):
+            with self.assertRaises(urllib.error.HTTPError) as raised:
+                urllib.request.urlopen(self.url + path, timeout=30)
+            self.assertEqual(raised.exception.code, 403, path)
+
+    def check_map_drawn(self, browser):
+        grid = self.latest["map"]
+        info = grid.info
+        cells = grid.data.reshape(info.height, info.width)
+        rng = np.random.default_rng(0)
+        samples = {}
+        for name, mask in (("occupied", cells >= 90), ("free", cells == 0)):
+            rows, cols = np.nonzero(mask)
+            pick = rng.permutation(len(rows))[:3000]
+            world = [[info.origin.position.x + (c + 0.5) * info.resolution,
+                      info.origin.position.y + (r + 0.5) * info.resolution] for r, c in zip(rows[pick], cols[pick])]
+            canvas = browser.evaluate("(pts) => pts.map(([x, y]) => window.ocu.worldToCanvas(x, y))", world)
+            box = browser.page.locator("#map").bounding_box()
+            inside = [p for p in canvas if 2 <= p[0] < box["width"] - 2 and 2 <= p[1] < box["height"] - 2][:300]
+            self.assertGreater(len(inside), 20, "too few %s cells in view" % name)
+            samples[name] = [luma(px) for px in browser.canvas_pixels("#map", inside)]
+        dark, light = np.median(samples["occupied"]), np.median(samples["free"])
+        rospy.loginfo("ocu_check: map canvas median luma: walls %.0f, free space %.0f", dark, light)
+        self.assertLess(dark + 60, light, "the walls are not drawn darker than the free space")
+
+    def check_robot_drawn(self, browser):
+        pose = browser.evaluate("window.ocu.state.pose")
+        x, y, yaw = pose["x"], pose["y"], pose["yaw"]
+        ahead = browser.evaluate("([x, y]) => window.ocu.worldToCanvas(x, y)",
+                                 [x + 0.15 * math.cos(yaw), y + 0.15 * math.sin(yaw)])
+        behind_far = browser.evaluate("([x, y]) => window.ocu.worldToCanvas(x, y)", [x, y])
+        rgba = browser.canvas_pixels("#map", [ahead, behind_far])
+        rospy.loginfo("ocu_check: robot pixels %s", rgba)
+        robot_colour = browser.evaluate("window.ocu.style && window.ocu.style.robot")
+        self.assertTrue(robot_colour, "the page does not say which colour the robot is drawn in")
+        want = [int(robot_colour[i:i + 2], 16) for i in (1, 3, 5)]
+        self.assertTrue(any(max(abs(a - b) for a, b in zip(px[:3], want)) < 40 for px in rgba),
+                        "no robot-coloured pixel %s at the robot's pose on the map canvas: %s" % (robot_colour, rgba))
+
+    def drive_to_click(self, browser, target, label):
+        known = self.latest_plan_id()
+        self.assertTrue(browser.click_world(*target), "%s: the point %s is not in view" % (label, target))
+        plan = self.wait(lambda: self.running("go_here", known), 20, "%s: no go_here plan after the click" % label)
+        args = [float(a) for a in plan.task.arguments]
+        self.assertLess(math.hypot(args[0] - target[0], args[1] - target[1]), 0.15,
+                        "%s: go_here to %s, not to the clicked %s" % (label, args, target))
+        browser.wait_for("document.querySelector('#plan-current[data-task=\"go_here\"]')", 10,
+                         "%s: the plan panel does not show go_here" % label)
+        return plan
+
+    def test_page_end_to_end(self):
+        self.wait(lambda: "map" in self.latest and self.robot(), 120, "no map and odometry")
+        with OcuBrowser(self.url, self.token) as browser:
+            browser.wait_for("window.ocu.stats.tiles > 0 && window.ocu.state.pose", 60, "no map tiles and pose")
+            time.sleep(1.0)
+            self.shot(browser, "01_connected")
+            self.check_map_drawn(browser)
+            self.check_robot_drawn(browser)
+
+            frames = browser.evaluate("window.ocu.stats.camera_frames")
+            time.sleep(3.0)
+            new = browser.evaluate("window.ocu.stats.camera_frames") - frames
+            rospy.loginfo("ocu_check: %d camera frames drawn in 3 s", new)
+            self.assertGreaterEqual(new, 3, "the camera image does not update")
+            self.shot(browser, "02_camera")
+
+            known = self.latest_plan_id()
+            browser.page.fill("#utterance", "explore")
+            browser.page.press("#utterance", "Enter")
+            self.wait(lambda: self.running("explore", known), 30, "no explore plan after typing 'explore'")
+            browser.wait_for("document.querySelector('#plan-current[data-task=\"explore\"]')", 10,
+                             "the plan panel does not show the explore plan")
+            self.wait(lambda: self.robot()[1] > 0.05, 60, "the robot does not drive while exploring")
+            time.sleep(3.0)
+            self.shot(browser, "03_explore")
+
+            x, y = self.robot()[2:4]
+            target = max(TARGETS, key=lambda t: math.hypot(t[0] - x, t[1] - y))
+            plan = self.drive_to_click(browser, target, "go here")
+            self.wait(lambda: math.hypot(self.robot()[2] - target[0], self.robot()[3] - target[1]) < GOAL_TOLERANCE,
+                      120, "the robot did not reach the clicked point %s" % (target,))
+            self.shot(browser, "04_went_there")
+            rospy.loginfo("ocu_check: went to the clicked point %s (plan %d)", target, plan.plan_id)
+
+            other = next(t for t in TARGETS if t != target)
+            self.drive_to_click(browser, other, "stop")
+            self.wait(lambda: self.robot()[1] > 0.1, 60, "the robot does not drive to the second click")
+            stop_sent = rospy.get_time()
+            browser.page.click("#btn-stop")
+            self.wait(lambda: any(t >= stop_sent + 1.0 for t, _ in self.commands) or
+                      rospy.get_time() > stop_sent + 3.0, 20, "no time passes")
+            with self.lock:
+                after = [(t, still) for t, still in self.commands if t >= stop_sent]
+            last_drive = max((i for i, (_, still) in enumerate(after) if not still), default=-1)
+            zero = next((t for t, still in after[last_drive + 1:] if still), None)
+            self.assertIsNotNone(zero, "no zero velocity command after Stop")
+            rospy.loginfo("ocu_check: Stop reached /cmd_vel %.3f s after the click", zero - stop_sent)
+            self.assertLessEqual(zero - stop_sent, STOP_WITHIN, "Stop took %.2f s to reach /cmd_vel" % (zero - stop_sent))
+            self.wait(lambda: self.robot()[1] < 0.01, 5, "the robot did not come to rest after Stop")
+            browser.wait_for("!document.querySelector('#plan-current[data-status=\"running\"]')", 15,
+                             "the plan panel still shows a running plan after Stop")
+            time.sleep(1.0)
+            self.shot(browser, "05_stopped")
+            self.assertEqual(browser.console_errors, [], "the page logged errors")
+
+
+if __name__ == "__main__":
+    rospy.init_node("ocu_check")
+    rostest.rosrun("nifti_ocu", "ocu_check", OcuCheck)
