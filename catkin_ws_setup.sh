@@ -112,7 +112,9 @@ build_workspace() {
   cd "$ROOT"
   mkdir -p "$BUILD_DIR"
   # catkin_make creates src/CMakeLists.txt (a link to catkin's toplevel.cmake) on first use.
-  catkin_make -DCMAKE_BUILD_TYPE=Release -DPYTHON_EXECUTABLE=/usr/bin/python3 \
+  # The venv's python (Debian's python3 with the PyPI packages beside Debian's): catkin writes it into the
+  # devel relay of every node script, so that rosrun and roslaunch run nodes that see pocketsphinx & co.
+  catkin_make -DCMAKE_BUILD_TYPE=Release -DPYTHON_EXECUTABLE="$VENV/bin/python3" \
     -DCATKIN_ENABLE_TESTING=ON -j"$(nproc)" "${targets[@]}" > "$BUILD_DIR/build.log" 2>&1 || {
       tail -n 60 "$BUILD_DIR/build.log" >&2
       log "build failed; full log: $BUILD_DIR/build.log" >&2
@@ -154,7 +156,7 @@ run_pytest() {
 run_catkin_tests() {
   log "gtest + rostest: catkin_make run_tests"
   cd "$ROOT"
-  catkin_make -DCMAKE_BUILD_TYPE=Release -DPYTHON_EXECUTABLE=/usr/bin/python3 -j1 run_tests \
+  catkin_make -DCMAKE_BUILD_TYPE=Release -DPYTHON_EXECUTABLE="$VENV/bin/python3" -j1 run_tests \
     > "$BUILD_DIR/run_tests.log" 2>&1 || {
       tail -n 60 "$BUILD_DIR/run_tests.log" >&2
       return 1

@@ -3,10 +3,13 @@
 Requests without the token get 403; the map canvas shows the walls of /map dark on light free space and the
 robot at its pose; the camera image updates; typing "explore" starts an explore plan that the plan panel
 shows; a map click alone makes a go_here plan that drives the robot to the point; Stop, clicked while the
-robot drives, gives a zero /cmd_vel within 0.5 s. The page logs no errors. Screenshots:
+robot drives, gives a zero /cmd_vel within 0.5 s; holding Talk while the (fake) microphone says "explore the
+area" shows the recognized text and starts an explore plan. The page logs no errors. Screenshots:
 $ROS_TEST_RESULTS_DIR/nifti_ocu/screenshots/."""
 import math
 import os
+import subprocess
+import tempfile
 import threading
 import time
 import unittest
@@ -136,6 +139,27 @@ class OcuCheck(unittest.TestCase):
                          "%s: the plan panel does not show go_here" % label)
         return plan
 
+    def stop_and_check(self, browser, task):
+        """Click Stop while the robot drives under `task`: a zero /cmd_vel within STOP_WITHIN that stays, the
+        robot at rest, and no running plan on the page."""
+        self.wait(lambda: self.running(task) and self.robot()[1] > 0.1, 120,
+                  "the robot is not driving under the %s plan" % task)
+        stop_sent = rospy.get_time()
+        browser.page.click("#btn-stop")
+        self.wait(lambda: rospy.get_time() > stop_sent + 2.0, 20, "no time passes")
+        with self.lock:
+            after = [(t, still) for t, still in self.commands if t >= stop_sent]
+        last_drive = max((i for i, (_, still) in enumerate(after) if not still), default=-1)
+        zero = next((t for t, still in after[last_drive + 1:] if still), None)
+        self.assertIsNotNone(zero, "no zero velocity command after Stop (%s)" % task)
+        rospy.loginfo("ocu_check: Stop (%s) reached /cmd_vel %.3f s after the click", task, zero - stop_sent)
+        self.assertLessEqual(zero - stop_sent, STOP_WITHIN, "Stop took %.2f s to reach /cmd_vel" % (zero - stop_sent))
+        self.wait(lambda: self.robot()[1] < 0.01, 5, "the robot did not come to rest after Stop")
+        self.wait(lambda: not self.running(task), 10, "the %s plan still runs after Stop" % task)
+        browser.wait_for("!document.querySelector('#plan-current[data-status=\"running\"]')", 15,
+                         "the plan panel still shows a running plan after Stop")
+        time.sleep(1.0)
+
     def test_page_end_to_end(self):
         self.wait(lambda: "map" in self.latest and self.robot(), 120, "no map and odometry")
         with OcuBrowser(self.url, self.token) as browser:
@@ -162,33 +186,46 @@ class OcuCheck(unittest.TestCase):
             time.sleep(3.0)
             self.shot(browser, "03_explore")
 
+            self.stop_and_check(browser, "explore")
+            self.shot(browser, "04_explore_stopped")
+
             x, y = self.robot()[2:4]
             target = max(TARGETS, key=lambda t: math.hypot(t[0] - x, t[1] - y))
             plan = self.drive_to_click(browser, target, "go here")
             self.wait(lambda: math.hypot(self.robot()[2] - target[0], self.robot()[3] - target[1]) < GOAL_TOLERANCE,
                       120, "the robot did not reach the clicked point %s" % (target,))
-            self.shot(browser, "04_went_there")
+            self.shot(browser, "05_went_there")
             rospy.loginfo("ocu_check: went to the clicked point %s (plan %d)", target, plan.plan_id)
+            self.wait(lambda: not self.running("go_here"), 60, "the go_here plan does not end at the point")
 
-            other = next(t for t in TARGETS if t != target)
-            self.drive_to_click(browser, other, "stop")
+            self.drive_to_click(browser, next(t for t in TARGETS if t != target), "second click")
             self.wait(lambda: self.robot()[1] > 0.1, 60, "the robot does not drive to the second click")
-            stop_sent = rospy.get_time()
-            browser.page.click("#btn-stop")
-            self.wait(lambda: any(t >= stop_sent + 1.0 for t, _ in self.commands) or
-                      rospy.get_time() > stop_sent + 3.0, 20, "no time passes")
-            with self.lock:
-                after = [(t, still) for t, still in self.commands if t >= stop_sent]
-            last_drive = max((i for i, (_, still) in enumerate(after) if not still), default=-1)
-            zero = next((t for t, still in after[last_drive + 1:] if still), None)
-            self.assertIsNotNone(zero, "no zero velocity command after Stop")
-            rospy.loginfo("ocu_check: Stop reached /cmd_vel %.3f s after the click", zero - stop_sent)
-            self.assertLessEqual(zero - stop_sent, STOP_WITHIN, "Stop took %.2f s to reach /cmd_vel" % (zero - stop_sent))
-            self.wait(lambda: self.robot()[1] < 0.01, 5, "the robot did not come to rest after Stop")
-            browser.wait_for("!document.querySelector('#plan-current[data-status=\"running\"]')", 15,
-                             "the plan panel still shows a running plan after Stop")
+            self.stop_and_check(browser, "go_here")
+            self.shot(browser, "06_go_here_stopped")
+            self.assertEqual(browser.console_errors, [], "the page logged errors")
+
+    def test_push_to_talk(self):
+        self.wait(lambda: "map" in self.latest and self.robot(), 120, "no map and odometry")
+        folder = tempfile.mkdtemp(prefix="ocu_check_")
+        raw, wav = os.path.join(folder, "raw.wav"), os.path.join(folder, "explore.wav")
+        subprocess.run(["espeak-ng", "-v", "en-us", "-s", "150", "-w", raw, "explore the area"], check=True)
+        subprocess.run(["sox", raw, "-r", "16000", "-c", "1", "-b", "16", wav, "pad", "0.4", "3.0"], check=True)
+        spoken = float(subprocess.run(["soxi", "-D", raw], capture_output=True, text=True, check=True).stdout)
+        args = ["--use-fake-device-for-media-stream", "--use-file-for-fake-audio-capture=" + wav]
+        with OcuBrowser(self.url, self.token, chromium_args=args) as browser:
+            known = self.latest_plan_id()
+            browser.page.hover("#ptt")
+            browser.page.mouse.down()
+            time.sleep(spoken + 1.0)
+            browser.page.mouse.up()
+            heard = browser.wait_for("(document.querySelector('#recognized') || {}).textContent", 30,
+                                     "no recognized text on the page")
+            rospy.loginfo("ocu_check: the page shows %r", heard)
+            browser.wait_for("/explore the area/.test(document.querySelector('#recognized').textContent)", 30,
+                             "the page does not show the recognized 'explore the area'")
+            self.wait(lambda: self.running("explore", known), 30, "no explore plan after speaking 'explore the area'")
             time.sleep(1.0)
-            self.shot(browser, "05_stopped")
+            self.shot(browser, "07_push_to_talk")
             self.assertEqual(browser.console_errors, [], "the page logged errors")
 
 
