@@ -17,6 +17,7 @@ import urllib.error
 import urllib.request
 
 import numpy as np
+from scipy import ndimage
 import rospkg
 import rospy
 import rostest
@@ -29,7 +30,8 @@ from nifti_ocu.browser import OcuBrowser
 
 STOP_WITHIN = 0.5      # s, from the click on Stop to a zero velocity command that stays
 GOAL_TOLERANCE = 1.0   # m, the robot "is there"
-TARGETS = ((6.0, 0.0), (2.0, 0.0))  # free tunnel floor near the start (map frame = the start pose)
+CLEARANCE = 0.6       # m of known free space around a clicked target
+TARGET_RANGE = (2.5, 5.0)  # m from the robot
 
 
 def luma(rgba):
@@ -128,6 +130,28 @@ class OcuCheck(unittest.TestCase):
         self.assertTrue(any(max(abs(a - b) for a, b in zip(px[:3], want)) < 40 for px in rgba),
                         "no robot-coloured pixel %s at the robot's pose on the map canvas: %s" % (robot_colour, rgba))
 
+    def free_target(self, avoid=None):
+        """A point of the current map TARGET_RANGE from the robot, CLEARANCE inside known free space that is
+        connected to the robot's, in view of a 20 px/m map; the most open one (farthest from `avoid`)."""
+        grid = self.latest["map"]
+        info = grid.info
+        free = grid.data.reshape(info.height, info.width) == 0
+        clearance = ndimage.distance_transform_edt(free) * info.resolution
+        open_space = clearance >= CLEARANCE
+        components, _ = ndimage.label(open_space)
+        x, y = self.robot()[2:4]
+        rows, cols = np.nonzero(open_space)
+        px = info.origin.position.x + (cols + 0.5) * info.resolution
+        py = info.origin.position.y + (rows + 0.5) * info.resolution
+        near = np.argmin(np.hypot(px - x, py - y))
+        distance = np.hypot(px - x, py - y)
+        ok = (components[rows, cols] == components[rows[near], cols[near]]) & (distance >= TARGET_RANGE[0]) & \
+             (distance <= TARGET_RANGE[1])
+        self.assertTrue(ok.any(), "no open free space %.1f-%.1f m from the robot" % TARGET_RANGE)
+        score = clearance[rows, cols] + (0.0 if avoid is None else 0.2 * np.hypot(px - avoid[0], py - avoid[1]))
+        best = np.flatnonzero(ok)[np.argmax(score[ok])]
+        return (round(float(px[best]), 2), round(float(py[best]), 2))
+
     def drive_to_click(self, browser, target, label):
         known = self.latest_plan_id()
         self.assertTrue(browser.click_world(*target), "%s: the point %s is not in view" % (label, target))
@@ -189,8 +213,7 @@ class OcuCheck(unittest.TestCase):
             self.stop_and_check(browser, "explore")
             self.shot(browser, "04_explore_stopped")
 
-            x, y = self.robot()[2:4]
-            target = max(TARGETS, key=lambda t: math.hypot(t[0] - x, t[1] - y))
+            target = self.free_target()
             plan = self.drive_to_click(browser, target, "go here")
             self.wait(lambda: math.hypot(self.robot()[2] - target[0], self.robot()[3] - target[1]) < GOAL_TOLERANCE,
                       120, "the robot did not reach the clicked point %s" % (target,))
@@ -198,7 +221,7 @@ class OcuCheck(unittest.TestCase):
             rospy.loginfo("ocu_check: went to the clicked point %s (plan %d)", target, plan.plan_id)
             self.wait(lambda: not self.running("go_here"), 60, "the go_here plan does not end at the point")
 
-            self.drive_to_click(browser, next(t for t in TARGETS if t != target), "second click")
+            self.drive_to_click(browser, self.free_target(avoid=target), "second click")
             self.wait(lambda: self.robot()[1] > 0.1, 60, "the robot does not drive to the second click")
             self.stop_and_check(browser, "go_here")
             self.shot(browser, "06_go_here_stopped")
