@@ -7,7 +7,8 @@ Map (no ROS): a 1200 x 800 grid at 0.05 m (an office block, nifti_toposeg.synthe
 along a drive, as SLAM grows its map. map_push_ms is the median server time of one update: grid -> grey
 image -> changed 128-cell tiles as PNG -> binary frames; bytes_per_map_update the mean bytes those frames
 hold. The baseline in the same run is the grid as JSON (what a rosbridge-style page would be sent):
-json_map_ms, json_bytes_per_map_update. map_push_full_ms / bytes_full_map: a page that connects (every tile).
+json_map_ms, json_bytes_per_map_update. map_push_full_ms / bytes_full_map: the final map for a page that
+connects then (every tile).
 
 Live (a ROS master of its own): launch/demo.launch with tour:=false and headless chromium on the page.
 camera_fps: camera frames the page drew a second; idle_cpu_percent: CPU of the ocu process (% of one core)
@@ -70,12 +71,18 @@ def map_figures(repeats=3):
             frames = [pack(t.header(), t.png) for t in tiles]
             elapsed = (time.perf_counter() - t0) * 1000.0
             size = sum(len(f) for f in frames)
-            (full_ms if i == 0 else push_ms).append(elapsed)
-            (full_bytes if i == 0 else push_bytes).append(size)
+            if i > 0:
+                push_ms.append(elapsed)
+                push_bytes.append(size)
             t0 = time.perf_counter()
             text = json.dumps({"type": "map", "width": WIDTH, "height": HEIGHT, "data": data.ravel().tolist()})
             json_ms.append((time.perf_counter() - t0) * 1000.0)
             json_bytes.append(len(text))
+        t0 = time.perf_counter()  # the final map into a fresh layer: every tile, as for a page arriving late
+        _, tiles = TileLayer("map", 128).update(occupancy_image(maps[-1], WIDTH, HEIGHT), geometry)
+        frames = [pack(t.header(), t.png) for t in tiles]
+        full_ms.append((time.perf_counter() - t0) * 1000.0)
+        full_bytes.append(sum(len(f) for f in frames))
     return {"map_push_ms": round(statistics.median(push_ms), 2),
             "map_push_p95_ms": round(float(np.percentile(push_ms, 95)), 2),
             "bytes_per_map_update": int(statistics.mean(push_bytes)),

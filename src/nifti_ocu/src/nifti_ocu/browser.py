@@ -31,7 +31,15 @@ class OcuBrowser:
         self.page = self._browser.new_page(viewport=self.size)
         self.page.on("console", lambda m: m.type == "error" and self.console_errors.append(m.text))
         self.page.on("pageerror", lambda e: self.console_errors.append(str(e)))
-        self.page.goto(self.url)
+        deadline = time.monotonic() + self.connect_timeout
+        while True:  # the server may still be starting
+            try:
+                self.page.goto(self.url)
+                break
+            except Exception as error:  # playwright's Error: connection refused and the like
+                if time.monotonic() > deadline:
+                    raise AssertionError("the OCU page at %s did not load: %s" % (self.url, error))
+                time.sleep(0.5)
         self.wait_for("window.ocu && window.ocu.connected", self.connect_timeout, "the page did not connect")
         return self
 

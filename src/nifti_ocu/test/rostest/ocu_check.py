@@ -5,7 +5,7 @@ robot at its pose; the camera image updates; typing "explore" starts an explore 
 shows; a map click alone makes a go_here plan that drives the robot to the point; Stop, clicked while the
 robot drives, gives a zero /cmd_vel within 0.5 s; holding Talk while the (fake) microphone says "explore the
 area" shows the recognized text and starts an explore plan. The page logs no errors. Screenshots:
-$ROS_TEST_RESULTS_DIR/nifti_ocu/screenshots/."""
+rospkg.get_test_results_dir()/nifti_ocu/screenshots/ ($ROS_HOME/test_results unless ROS_TEST_RESULTS_DIR is set)."""
 import math
 import os
 import subprocess
