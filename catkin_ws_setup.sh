@@ -180,8 +180,12 @@ do_demo() {
   enter_workspace
   local args=()
   [ -n "$WORLD" ] && args+=("world:=$WORLD")
+  local token
+  token="$("$VENV/bin/python" -c 'import secrets; print(secrets.token_urlsafe(18))')"
+  args+=("ocu_token:=$token")
   log "demo: roslaunch launch/demo.launch ${args[*]:-} (headless); it runs these nodes:"
   roslaunch --nodes "$ROOT/launch/demo.launch" "${args[@]}" | sed 's/^/[catkin_ws_setup]   /'
+  log "demo: Operator Control Unit (open in a browser on this machine): http://127.0.0.1:8080/?token=$token"
   if [ -n "$DURATION" ]; then
     local rc=0
     timeout --signal=INT --kill-after=20 "$DURATION" roslaunch "$ROOT/launch/demo.launch" "${args[@]}" || rc=$?

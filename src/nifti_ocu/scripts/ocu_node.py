@@ -85,14 +85,20 @@ class OcuNode:
 
     def push(self, key, message, retain=True):
         """Hand a message to the hub on the asyncio loop (ROS callbacks run in rospy's threads)."""
-        self.loop.call_soon_threadsafe(self.hub.publish, key, message, retain)
+        self.call_on_loop(self.hub.publish, key, message, retain)
+
+    def call_on_loop(self, function, *args):
+        try:
+            self.loop.call_soon_threadsafe(function, *args)
+        except RuntimeError:  # the loop is closed: the node is shutting down
+            pass
 
     # --- map layers ---------------------------------------------------------------------------------
     def _push_layer(self, layer, image, info):
         geometry = geometry_of(info)
         reset, tiles = layer.update(image, geometry)
         if reset or tiles:
-            self.loop.call_soon_threadsafe(self.hub.publish_layer, layer.name, layer.info(), tiles, reset)
+            self.call_on_loop(self.hub.publish_layer, layer.name, layer.info(), tiles, reset)
 
     def on_map(self, msg):
         try:

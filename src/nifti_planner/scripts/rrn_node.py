@@ -11,8 +11,9 @@ Actions out: action server `planner/execute_action` (nifti_msgs/ExecuteAction) r
 robot: goto_node [id], goto_pose [x, y], move [forward|back|left|right|turn, amount], explore [time budget s]
 through the navigation node's actions (~nav_namespace, default /nav); detect [object id]: the camera sees the
 object from where the robot is (a bearing detection of its label passing within ~detect_distance of it within
-~detect_timeout s; else failure object_moved); start_toposeg: the segmentation runs (a topological_graph
-within ~detect_timeout s; else component_down). The result names the failure kind
+~detect_timeout s; else failure object_moved); start_toposeg: the segmentation runs (a topological_graph has
+been received and its publisher is connected within ~detect_timeout s; toposeg publishes only when the map
+changed, so the graph's age says nothing; else component_down). The result names the failure kind
 (blocked, unreachable, timeout, unknown_node, refused, component_down, ...); a navigation node that stops
 answering mid-action (no action status for ~component_timeout s) is a component_down failure.
 
@@ -78,7 +79,6 @@ class RobotNode:
         self.revision = 0
         self.running = ""  # the navigation process now running, for the components list
         self.last_published = None  # (revision, pose, node)
-        self.last_graph_time = None
         self.detections = []  # (receipt time, BearingDetection), the last few seconds
         self.tf_buffer = tf2_ros.Buffer()
         tf2_ros.TransformListener(self.tf_buffer)
@@ -91,7 +91,8 @@ class RobotNode:
             rospy.Subscriber("%s/%s/status" % (nav, name), GoalStatusArray, self.on_status, callback_args=name)
         self.snapshot_pub = rospy.Publisher("planner/knowledge", KnowledgeSnapshot, queue_size=1, latch=True)
         rospy.Subscriber("planner_graph", TopologicalGraph, self.on_graph, callback_args="planner", queue_size=1)
-        rospy.Subscriber("topological_graph", TopologicalGraph, self.on_graph, callback_args="regions", queue_size=1)
+        self.regions_sub = rospy.Subscriber("topological_graph", TopologicalGraph, self.on_graph,
+                                            callback_args="regions", queue_size=1)
         rospy.Subscriber("localized_objects", LocalizedObjectArray, self.on_objects, queue_size=1)
         rospy.Subscriber("region_labels", RegionLabelMap, self.on_labels, queue_size=1)
         rospy.Subscriber("bearing_detections", BearingDetectionArray, self.on_detections, queue_size=5)
@@ -112,8 +113,6 @@ class RobotNode:
         with self.lock:
             self.graphs[source] = msg
             self.revision += 1
-            if source == "regions":
-                self.last_graph_time = rospy.get_time()
         self.publish_snapshot()
 
     def on_detections(self, msg):
@@ -284,6 +283,12 @@ class RobotNode:
         if client is not None:
             client.cancel_goal()
 
+    def toposeg_runs(self):
+        """A regions graph was received and its publisher (the latched topological_graph) is still connected."""
+        with self.lock:
+            have_graph = "regions" in self.graphs
+        return have_graph and self.regions_sub.get_num_connections() > 0
+
     def execute_perception(self, goal, result):
         if goal.action == "detect" and len(goal.arguments) != 1:
             result.outcome, result.reason, result.failure = ExecuteActionResult.REJECTED, "detect takes one object id", \
@@ -299,8 +304,7 @@ class RobotNode:
                     result.outcome, result.reason, result.failure = ExecuteActionResult.PREEMPTED, "preempted", \
                         "preempted"
                     return self.server.set_preempted(result, result.reason)
-                seen = self.object_seen(goal.arguments[0], started) if goal.action == "detect" else (
-                    self.last_graph_time is not None and rospy.get_time() - self.last_graph_time < self.detect_timeout)
+                seen = self.object_seen(goal.arguments[0], started) if goal.action == "detect" else self.toposeg_runs()
                 if seen:
                     result.outcome = ExecuteActionResult.SUCCEEDED
                     result.reason = "%s seen" % goal.arguments[0] if goal.action == "detect" else "toposeg running"

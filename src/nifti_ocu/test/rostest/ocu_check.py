@@ -3,7 +3,8 @@
 Requests without the token get 403; the map canvas shows the walls of /map dark on light free space and the
 robot at its pose; the camera image updates; typing "explore" starts an explore plan that the plan panel
 shows; a map click alone makes a go_here plan that drives the robot to the point; Stop, clicked while the
-robot drives, gives a zero /cmd_vel within 0.5 s; holding Talk while the (fake) microphone says "explore the
+robot drives, gives a zero /cmd_vel within 0.5 s; the forward button moves the robot a step through
+/planner/direct; holding Talk while the (fake) microphone says "explore the
 area" shows the recognized text and starts an explore plan. The page logs no errors. Screenshots:
 rospkg.get_test_results_dir()/nifti_ocu/screenshots/ ($ROS_HOME/test_results unless ROS_TEST_RESULTS_DIR is set)."""
 import math
@@ -76,6 +77,11 @@ class OcuCheck(unittest.TestCase):
         with self.lock:
             return next((p for i, p in self.plans.items() if i > newer_than and p.task.task == task
                          and p.status == Plan.RUNNING), None)
+
+    def ended(self, newer_than):
+        with self.lock:
+            return next((p for i, p in self.plans.items() if i > newer_than and p.status in (
+                Plan.SUCCEEDED, Plan.FAILED, Plan.CANCELLED)), None)
 
     def latest_plan_id(self):
         with self.lock:
@@ -225,6 +231,15 @@ class OcuCheck(unittest.TestCase):
             self.wait(lambda: self.robot()[1] > 0.1, 60, "the robot does not drive to the second click")
             self.stop_and_check(browser, "go_here")
             self.shot(browser, "06_go_here_stopped")
+
+            known, (x0, y0) = self.latest_plan_id(), self.robot()[2:4]
+            browser.page.click("#btn-forward")
+            direct = self.wait(lambda: self.ended(known), 60, "no direct-control plan ended after the forward button")
+            self.assertEqual(direct.status, Plan.SUCCEEDED, direct.reason)
+            self.assertIn("move", [s.action for s in direct.steps])
+            moved = math.hypot(self.robot()[2] - x0, self.robot()[3] - y0)
+            rospy.loginfo("ocu_check: the forward button moved the robot %.2f m (plan %d)", moved, direct.plan_id)
+            self.assertGreater(moved, 0.3, "the forward button did not move the robot")
             self.assertEqual(browser.console_errors, [], "the page logged errors")
 
     def test_push_to_talk(self):
