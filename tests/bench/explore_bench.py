@@ -2,7 +2,7 @@
 """Frontier exploration of the simulated worlds with the whole stack (simulator, SLAM, toposeg, nav).
 
     source devel/setup.bash && .venv/bin/python tests/bench/explore_bench.py [--worlds tunnel_accident,office_rescue]
-        [--rate 3] [--budget 1500] [--json PATH] [--plots DIR]
+        [--rate 3] [--budget 1500] [--load N] [--json PATH] [--plots DIR] [--workdir DIR]
 
 Per world, launch/sim_nav.launch runs on its own ROS master (simulated time, --rate x real time); an
 Explore goal with a --budget s time budget is sent to /nav/explore. Recorded in simulated time: known free
@@ -10,13 +10,18 @@ area of /map over time, against the world's free area reachable from the start (
 image, objects removed); path length from /ground_truth/odom; /collision messages. Flat JSON keys per world:
 coverage_fraction_<world>, time_to_95_s_<world> (-1 when 95% was never reached), path_length_m_<world>,
 collisions_<world> (contact events, target 0; collision_messages_<world> counts /collision messages; where
-and at which bearing each happened is kept in the .npz). With --plots, a PNG per world: explored area over
-time and the final map with the driven path and the collisions.
+and at which bearing each happened is kept in the .npz). realtime_factor_<world> (simulated over wall seconds
+of the exploration) and stalled_s_<world> (simulated seconds in stretches of 60 s or more in which the known
+free area grew by less than 1 m^2). With --plots, a PNG per world: explored area over time and the final map
+with the driven path and the collisions. --load N keeps N busy processes running for the whole bench (started
+and stopped by it). A world is a shipped name or a path to a world.yaml; every output (runs, launch logs)
+goes under --workdir, named after the world's label (the name, or the folder of a world.yaml).
 """
 import argparse
 import json
 import math
 import os
+import re
 import signal
 import socket
 import subprocess
@@ -81,7 +86,7 @@ def worker(world_name, rate, budget, out_path):
     client = actionlib.SimpleActionClient("/nav/explore", ExploreAction)
     client.wait_for_server(rospy.Duration(60))
     rospy.wait_for_message("/map", OccupancyGrid, timeout=60)
-    start = rospy.Time.now()
+    start, wall_start = rospy.Time.now(), time.monotonic()
     client.send_goal(ExploreGoal(time_budget=budget))
     last_map = None
     while not rospy.is_shutdown() and not client.wait_for_result(rospy.Duration(1.0)):
@@ -95,23 +100,32 @@ def worker(world_name, rate, budget, out_path):
             client.cancel_goal()
             break
     result = client.get_result()
+    sim_s, wall_s = (rospy.Time.now() - start).to_sec(), time.monotonic() - wall_start
     grid = latest["map"]
     data = np.asarray(grid.data, dtype=np.int8).reshape(grid.info.height, grid.info.width)
     np.savez(out_path, samples=np.asarray(samples), path=np.asarray(path), map=data,
              resolution=grid.info.resolution, origin=(grid.info.origin.position.x, grid.info.origin.position.y),
              collisions=collisions[0], contacts=np.asarray([c[:4] for c in contacts], dtype=float).reshape(-1, 4),
              contact_obstacles=np.asarray([c[4] for c in contacts]), outcome=result.outcome if result else -1,
-             reason=result.reason if result else "no result")
+             reason=result.reason if result else "no result", sim_s=sim_s, wall_s=wall_s)
+
+
+def world_label(world):
+    """A file-name-safe label: the shipped world's name, or the folder name of a world.yaml path."""
+    path = Path(world)
+    name = (path.parent.name or path.stem) if path.suffix in (".yaml", ".yml") else world
+    return re.sub(r"[^A-Za-z0-9_.-]", "_", name) or "world"
 
 
 def run_world(world_name, rate, budget, workdir):
+    label = world_label(world_name)
     port = free_port()
     env = dict(os.environ, ROS_MASTER_URI="http://127.0.0.1:%d" % port, ROS_HOME=str(workdir / "ros_home"))
-    log = open(workdir / ("%s_launch.log" % world_name), "w")
+    log = open(workdir / ("%s_launch.log" % label), "w")
     launch = subprocess.Popen(["roslaunch", "-p", str(port), str(ROOT / "launch" / "sim_nav.launch"),
                                "world:=" + world_name, "rate:=%g" % rate], env=env, stdout=log, stderr=subprocess.STDOUT,
                               start_new_session=True)
-    out = workdir / ("%s.npz" % world_name)
+    out = workdir / ("%s.npz" % label)
     try:
         time.sleep(5.0)
         subprocess.run([sys.executable, __file__, "--worker", world_name, "--rate", str(rate), "--budget",
@@ -140,7 +154,25 @@ def figures_of(world_name, run, reachable):
         "collision_messages": int(run["collisions"]),
         "explored_m2": float(samples[-1, 1]) if len(samples) else 0.0,
         "reachable_m2": reachable,
+        "realtime_factor": float(run["sim_s"] / run["wall_s"]) if float(run["wall_s"]) > 0 else 0.0,
+        "stalled_s": stalled_seconds(samples, float(run["sim_s"])),
     }
+
+
+def stalled_seconds(samples, end, min_gain=1.0, min_stretch=60.0):
+    """Simulated seconds in stretches of at least min_stretch s in which the known area grew by less than
+    min_gain m^2 (samples: (t, area) rows; end: the run's last simulated second)."""
+    if not len(samples):
+        return float(end)
+    stalled, since, level = 0.0, float(samples[0, 0]), float(samples[0, 1])
+    for t, area in samples[1:]:
+        if area >= level + min_gain:
+            if t - since >= min_stretch:
+                stalled += t - since
+            since, level = float(t), float(area)
+    if end - since >= min_stretch:
+        stalled += end - since
+    return stalled
 
 
 def contact_events(contacts):
@@ -190,6 +222,7 @@ def main():
     ap.add_argument("--json")
     ap.add_argument("--plots", help="folder for one PNG per world")
     ap.add_argument("--workdir", default="/tmp/explore_bench")
+    ap.add_argument("--load", type=int, default=0, help="busy processes kept running during the bench")
     ap.add_argument("--worker", help=argparse.SUPPRESS)
     ap.add_argument("--out", help=argparse.SUPPRESS)
     args = ap.parse_args()
@@ -198,21 +231,33 @@ def main():
     workdir = Path(args.workdir)
     workdir.mkdir(parents=True, exist_ok=True)
     figures = {}
-    for name in args.worlds.split(","):
-        reachable = reachable_free_area(name)
-        run = run_world(name, args.rate, args.budget, workdir)
-        world_figures = figures_of(name, run, reachable)
-        print("%-16s coverage %.3f of %.0f m^2, 95%% at %s, path %.1f m, collisions %d (explore: %s)" % (
-            name, world_figures["coverage_fraction"], reachable,
-            "%.0f s" % world_figures["time_to_95_s"] if world_figures["time_to_95_s"] >= 0 else "never",
-            world_figures["path_length_m"], world_figures["collisions"], run["reason"]), flush=True)
-        figures.update({"%s_%s" % (k, name): v for k, v in world_figures.items()})
-        if args.plots:
-            Path(args.plots).mkdir(parents=True, exist_ok=True)
-            plot(name, run, reachable, Path(args.plots) / ("explore_%s.png" % name))
+    busy = [subprocess.Popen([sys.executable, "-c", "while True: pass"]) for _ in range(args.load)]
+    try:
+        for name in args.worlds.split(","):
+            figures.update(bench_world(name, args, workdir))
+    finally:
+        for process in busy:
+            process.kill()
     if args.json:
         Path(args.json).write_text(json.dumps(figures, indent=2, sort_keys=True) + "\n")
 
+
+def bench_world(name, args, workdir):
+    """One world's run and its flat keys (suffixed with the world's label)."""
+    label = world_label(name)
+    reachable = reachable_free_area(name)
+    run = run_world(name, args.rate, args.budget, workdir)
+    world_figures = figures_of(name, run, reachable)
+    print("%-16s coverage %.3f of %.0f m^2, 95%% at %s, path %.1f m, collisions %d, stalled %.0f s, %.2fx real "
+          "time (explore: %s)" % (
+              label, world_figures["coverage_fraction"], reachable,
+              "%.0f s" % world_figures["time_to_95_s"] if world_figures["time_to_95_s"] >= 0 else "never",
+              world_figures["path_length_m"], world_figures["collisions"], world_figures["stalled_s"],
+              world_figures["realtime_factor"], run["reason"]), flush=True)
+    if args.plots:
+        Path(args.plots).mkdir(parents=True, exist_ok=True)
+        plot(label, run, reachable, Path(args.plots) / ("explore_%s.png" % label))
+    return {"%s_%s" % (k, label): v for k, v in world_figures.items()}
 
 if __name__ == "__main__":
     main()

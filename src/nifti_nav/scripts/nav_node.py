@@ -27,6 +27,8 @@ nothing),
 shadow, are no frontiers),
 ~frontier_time_per_m 2.0 s (explore: a frontier's timeout is frontier_timeout plus this per metre of path over
 max_linear), ~unreachable_retry 120 s (explore: a frontier without a path may be tried again after this),
+~max_input_age 0.5 s (a command that would move the robot is sent only while the latest scan and the pose
+from tf are younger than this; otherwise zero, with the reason in the log),
 ~map_frame map, ~odom_frame odom, ~base_frame base_link.
 """
 import collections
@@ -50,6 +52,7 @@ from nifti_msgs.msg import (Collision, ExploreAction, ExploreFeedback, ExploreRe
                             MoveFeedback, MoveGoal, MoveResult, TopologicalGraph)
 from nifti_nav.costmap import CostmapParams, build_costmap
 from nifti_nav.follower import PurePursuit, clear_alternative, points_blocked, scan_points
+from nifti_nav.freshness import stale_input
 from nifti_nav.frontiers import choose_frontier, find_frontiers, frontier_open_fraction, frontier_points
 from nifti_nav.planner import nearest_free_point, plan
 from nifti_nav.primitives import motion_is_free, plan_motion
@@ -88,6 +91,7 @@ class NavNode:
         self.replan_period = float(p("replan_period", 2.0))
         self.blocked_horizon = float(p("blocked_horizon", 1.0))
         self.latency = float(p("control_latency", 0.3))
+        self.max_input_age = float(p("max_input_age", 0.5))
         self.max_recoveries = int(p("max_recoveries", 2))
         self.frontier_min_size = int(p("frontier_min_size", 5))
         self.frontier_timeout = float(p("frontier_timeout", 90.0))
@@ -114,6 +118,7 @@ class NavNode:
         self.command_lock = threading.Lock()
         self.halted = False
         self.map_msg = self.scan = None
+        self.pose_stamp = None
         self.graphs = {}
         self.last_collision = None
         self.sensor_mounts = {}
@@ -238,6 +243,7 @@ class NavNode:
             t = self.tf_buffer.lookup_transform(self.map_frame, self.base_frame, rospy.Time(0), rospy.Duration(0.2))
         except (tf2_ros.LookupException, tf2_ros.ConnectivityException, tf2_ros.ExtrapolationException):
             return None
+        self.pose_stamp = t.header.stamp.to_sec()
         return t.transform.translation.x, t.transform.translation.y, yaw_of(t.transform.rotation)
 
     def stamped(self, pose):
@@ -250,6 +256,13 @@ class NavNode:
 
     def send(self, v, w):
         cmd = Twist()
+        if v != 0.0 or w != 0.0:
+            with self.lock:
+                scan_stamp = self.scan.header.stamp.to_sec() if self.scan is not None else None
+            why = stale_input(rospy.get_time(), scan_stamp, self.pose_stamp, self.max_input_age)
+            if why:
+                rospy.logwarn_throttle(2.0, "nav: not driving on stale input: %s", why)
+                v = w = 0.0
         with self.command_lock:
             if not self.halted:
                 cmd.linear.x, cmd.angular.z = v, w
@@ -438,6 +451,7 @@ class NavNode:
                         continue
                     path = result.path
                     self.publish_path(path)
+                pose = self.robot_pose() or pose  # the costmap and planning above may have taken a while
                 v, w, done, remaining = self.follower.command(pose, path, command, dt)
                 if feedback is not None:
                     feedback(remaining, pose)

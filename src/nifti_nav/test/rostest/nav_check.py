@@ -6,6 +6,7 @@ import time
 import unittest
 
 import actionlib
+from actionlib_msgs.msg import GoalStatus
 import rospy
 import rostest
 from geometry_msgs.msg import PoseStamped, Twist
@@ -53,9 +54,12 @@ class NavCheck(unittest.TestCase):
 
         # Preemption: the robot is commanded to a halt within one control cycle (0.1 s) and stops.
         goto.send_goal(target(10.0, 3.5))
-        rospy.sleep(4.0)
-        moving = [s for t, s in speeds if t > rospy.Time.now() - rospy.Duration(1.0)]
-        self.assertGreater(max(moving), 0.1, "the robot was not driving before the cancel")
+        # Cancel once the robot drives (an event, not a guess of how long planning takes under load).
+        deadline = rospy.Time.now() + rospy.Duration(30.0)
+        while rospy.Time.now() < deadline and not (speeds and speeds[-1][1] > 0.1):
+            rospy.sleep(0.05)
+        self.assertEqual(goto.get_state(), GoalStatus.ACTIVE, "the goal ended before the cancel")
+        self.assertGreater(speeds[-1][1], 0.1, "the robot was not driving before the cancel")
         # Commands are told apart by arrival order: with the halt sent at once, the stop arrives within the
         # same /clock tick as the cancel, so a time stamp alone cannot order the two.
         cancelled, sent_before = rospy.Time.now(), len(commands)
