@@ -19,6 +19,7 @@
   <include file="$(dirname)/sim_slam.launch">
     <arg name="world" value="$(arg world)"/>
     <arg name="rate" value="$(arg rate)"/>
+    <arg name="sync_expect" value="/nifti_slam /nav"/>
   </include>
   <include file="$(dirname)/toposeg.launch"/>
   <include file="$(dirname)/nav.launch"/>

@@ -3,9 +3,11 @@
   <arg name="world" default="tunnel_accident"/>
   <arg name="rate" default="1.0"/>
   <arg name="rviz" default="false"/>
+  <arg name="sync_expect" default="/nifti_slam"/>
   <include file="$(dirname)/sim.launch">
     <arg name="world" value="$(arg world)"/>
     <arg name="rate" value="$(arg rate)"/>
+    <arg name="sync_expect" value="$(arg sync_expect)"/>
     <arg name="standalone" value="false"/>
   </include>
   <include file="$(dirname)/slam.launch">

@@ -22,6 +22,7 @@ add_message_files(FILES
   PlanStep.msg
   RegionLabelMap.msg
   RobotTurn.msg
+  SyncAck.msg
   TaskRequest.msg
   TopologicalGraph.msg)
 add_service_files(FILES

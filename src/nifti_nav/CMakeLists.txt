@@ -12,5 +12,6 @@ catkin_install_python(PROGRAMS scripts/nav_node.py DESTINATION ${CATKIN_PACKAGE_
 if(CATKIN_ENABLE_TESTING)
   find_package(rostest REQUIRED)
   add_rostest(test/rostest/nav_sim.test)
+  add_rostest(test/rostest/nav_sync.test)
   add_rostest(test/rostest/explore_sim.test)
 endif()

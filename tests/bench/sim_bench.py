@@ -1,6 +1,7 @@
 #!/usr/bin/env python3
 """Simulator benchmark: laser scans per second and panorama render time on one core, and the real-time
-factor the full sim node reaches with rate:=0 while a subscriber takes odom, scan and images.
+factor the full sim node reaches with rate:=0 (synchronous, with no participant to wait for: as fast as it can)
+while a subscriber takes odom, scan and images.
 
     source devel/setup.bash && .venv/bin/python tests/bench/sim_bench.py [--world NAME] [--seconds S] [--json PATH]
 

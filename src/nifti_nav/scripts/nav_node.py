@@ -29,12 +29,15 @@ shadow, are no frontiers),
 max_linear), ~unreachable_retry 120 s (explore: a frontier without a path may be tried again after this),
 ~max_input_age 0.5 s (a command that would move the robot is sent only while the latest scan and the pose
 from tf are younger than this; otherwise zero, with the reason in the log),
+~sync (default: /sim_sync/enabled, set by sim.launch at rate 0): take part in the simulator's synchronous
+mode, acking on /sim_sync/ack the simulated time up to which the simulator may step without a new command,
 ~map_frame map, ~odom_frame odom, ~base_frame base_link.
 """
 import collections
 import concurrent.futures
 import math
 import threading
+import time
 
 import actionlib
 import numpy as np
@@ -49,7 +52,7 @@ from visualization_msgs.msg import Marker, MarkerArray
 from nifti_msgs.msg import (Collision, ExploreAction, ExploreFeedback, ExploreResult, GotoNodeAction, GotoNodeFeedback,
                             GotoNodeResult, GotoPoseAction, GotoPoseFeedback, GotoPoseGoal,
                             GotoPoseResult, MoveAction,
-                            MoveFeedback, MoveGoal, MoveResult, TopologicalGraph)
+                            MoveFeedback, MoveGoal, MoveResult, SyncAck, TopologicalGraph)
 from nifti_nav.costmap import CostmapParams, build_costmap
 from nifti_nav.follower import PurePursuit, clear_alternative, points_blocked, scan_points
 from nifti_nav.freshness import stale_input
@@ -92,6 +95,10 @@ class NavNode:
         self.blocked_horizon = float(p("blocked_horizon", 1.0))
         self.latency = float(p("control_latency", 0.3))
         self.max_input_age = float(p("max_input_age", 0.5))
+        self.sync_pub, self.tf_wait = None, rospy.Duration(0.2)
+        if bool(rospy.get_param("~sync", rospy.get_param("/sim_sync/enabled", False))):
+            self.sync_pub = rospy.Publisher("/sim_sync/ack", SyncAck, queue_size=10, latch=True)
+            self.tf_wait = rospy.Duration(0)  # simulated time stands while this node computes: never wait on it
         self.max_recoveries = int(p("max_recoveries", 2))
         self.frontier_min_size = int(p("frontier_min_size", 5))
         self.frontier_timeout = float(p("frontier_timeout", 90.0))
@@ -143,6 +150,10 @@ class NavNode:
         for server in self.servers.values():
             server.register_preempt_callback(self.halt)
             server.start()
+        if self.sync_pub is not None:  # join the synchronous barrier; idle cycles ack from a timer
+            while rospy.get_time() == 0.0 and not rospy.is_shutdown():
+                time.sleep(0.01)  # the simulator repeats /clock while it waits for us
+            threading.Thread(target=self.idle_acks, daemon=True).start()
         # rviz's "2D Nav Goal" tool: a pose on ~goal becomes a GotoPose goal (replacing the one running).
         self.goal_client = actionlib.SimpleActionClient(rospy.resolve_name("~goto_pose"), GotoPoseAction)
         rospy.Subscriber("~goal", PoseStamped, self.on_goal, queue_size=1)
@@ -185,7 +196,7 @@ class NavNode:
         """(x, y, yaw) of a sensor frame in base_link, from tf (cached), or None while unknown."""
         if frame not in self.sensor_mounts:
             try:
-                t = self.tf_buffer.lookup_transform(self.base_frame, frame, rospy.Time(0), rospy.Duration(0.2))
+                t = self.tf_buffer.lookup_transform(self.base_frame, frame, rospy.Time(0), self.tf_wait)
             except (tf2_ros.LookupException, tf2_ros.ConnectivityException, tf2_ros.ExtrapolationException):
                 return None
             self.sensor_mounts[frame] = (t.transform.translation.x, t.transform.translation.y,
@@ -240,7 +251,7 @@ class NavNode:
     def robot_pose(self):
         """(x, y, yaw) of base_link in the map frame, or None."""
         try:
-            t = self.tf_buffer.lookup_transform(self.map_frame, self.base_frame, rospy.Time(0), rospy.Duration(0.2))
+            t = self.tf_buffer.lookup_transform(self.map_frame, self.base_frame, rospy.Time(0), self.tf_wait)
         except (tf2_ros.LookupException, tf2_ros.ConnectivityException, tf2_ros.ExtrapolationException):
             return None
         self.pose_stamp = t.header.stamp.to_sec()
@@ -253,6 +264,50 @@ class NavNode:
             msg.pose.position.x, msg.pose.position.y = pose[0], pose[1]
             msg.pose.orientation.z, msg.pose.orientation.w = math.sin(pose[2] / 2), math.cos(pose[2] / 2)
         return msg
+
+    def ack_until(self, horizon):
+        """Synchronous mode: the simulator may step up to `horizon` (rospy.Time) without this node."""
+        if self.sync_pub is not None:
+            self.sync_pub.publish(SyncAck(participant=rospy.get_name(), stamp=horizon, period=1.0 / self.rate_hz))
+
+    def tick(self, rate):
+        """rate.sleep() of a motion loop. Synchronous mode: this control cycle is done, acked with its wake-up,
+        and the wait is on the clock reaching exactly that time (rospy's sleep may aim a hair later)."""
+        if self.sync_pub is None:
+            rate.sleep()
+            return
+        wake = max(rate.last_time + rate.sleep_dur, rospy.Time.now())
+        self.ack_until(wake)
+        self.wait_for_clock(wake)
+        rate.last_time = wake
+
+    def pause(self, seconds):
+        """rospy.sleep(seconds), acked in synchronous mode."""
+        if self.sync_pub is None:
+            rospy.sleep(seconds)
+            return
+        wake = rospy.Time.now() + rospy.Duration(seconds)
+        self.ack_until(wake)
+        self.wait_for_clock(wake)
+
+    @staticmethod
+    def wait_for_clock(wake):
+        while not rospy.is_shutdown() and rospy.Time.now() < wake:
+            time.sleep(0.0005)
+
+    def idle_acks(self):
+        """Synchronous mode, a thread: while no motion runs, each control period is acked as done (and at
+        once when a motion ends mid-period, so the simulator never waits on a loop that has returned)."""
+        period = rospy.Duration(1.0 / self.rate_hz)
+        wake, acked = rospy.Time.now(), False
+        while not rospy.is_shutdown():
+            now = rospy.Time.now()
+            if now >= wake:
+                wake, acked = max(wake + period, now), False
+            if not acked and not self.motion_lock.locked():
+                self.ack_until(wake)
+                acked = True
+            time.sleep(0.0005)
 
     def send(self, v, w):
         cmd = Twist()
@@ -350,7 +405,8 @@ class NavNode:
         left the forward field of view still guard the robot's sides), or None while the laser cannot be placed."""
         mount = self.sensor_mount(scan.header.frame_id)
         try:
-            t = self.tf_buffer.lookup_transform(self.odom_frame, self.base_frame, rospy.Time(0), rospy.Duration(0.1))
+            t = self.tf_buffer.lookup_transform(self.odom_frame, self.base_frame, rospy.Time(0),
+                                                min(self.tf_wait, rospy.Duration(0.1)))
         except (tf2_ros.LookupException, tf2_ros.ConnectivityException, tf2_ros.ExtrapolationException):
             t = None
         if mount is None:
@@ -417,7 +473,7 @@ class NavNode:
                 costmap = self.current_costmap(pose) if pose is not None else None
                 if pose is None or costmap is None:
                     self.stop()
-                    rate.sleep()
+                    self.tick(rate)
                     continue
                 if done_early is not None and (now - checked_at).to_sec() >= 1.0:
                     checked_at = now
@@ -474,7 +530,7 @@ class NavNode:
                     v, w = alternative
                 command = (v, w)
                 self.send(v, w)
-                rate.sleep()
+                self.tick(rate)
             return PREEMPTED, "shutting down"
         finally:
             self.stop()
@@ -493,7 +549,7 @@ class NavNode:
             for segment in segments:
                 start = self.robot_pose()
                 while start is None and not rospy.is_shutdown():
-                    rate.sleep()
+                    self.tick(rate)
                     start = self.robot_pose()
                 while not rospy.is_shutdown():
                     if preempted():
@@ -501,7 +557,7 @@ class NavNode:
                     pose = self.robot_pose()
                     if pose is None:
                         self.stop()
-                        rate.sleep()
+                        self.tick(rate)
                         continue
                     if segment.kind == "translate":
                         covered = math.hypot(pose[0] - start[0], pose[1] - start[1])
@@ -520,7 +576,7 @@ class NavNode:
                     self.send(*command)
                     if progress is not None:
                         progress(min(1.0, (done_amount + covered) / total))
-                    rate.sleep()
+                    self.tick(rate)
                 done_amount += abs(segment.amount)
             return MoveResult.DONE
         finally:
@@ -671,7 +727,7 @@ class NavNode:
             pose = self.robot_pose()
             costmap = self.current_costmap(pose) if pose is not None else None
             if costmap is None or pose is None:
-                rospy.sleep(0.5)
+                self.pause(0.5)
                 continue
             if goal.time_budget > 0 and (rospy.Time.now() - started).to_sec() >= goal.time_budget:
                 return finish(ExploreResult.BUDGET_REACHED, "time budget of %.0f s spent" % goal.time_budget)

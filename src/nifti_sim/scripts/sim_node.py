@@ -15,10 +15,11 @@ from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import CameraInfo, Image, LaserScan
 from visualization_msgs.msg import Marker, MarkerArray
 
-from nifti_msgs.msg import Collision, LocalizedObject, LocalizedObjectArray
+from nifti_msgs.msg import Collision, LocalizedObject, LocalizedObjectArray, SyncAck
 from nifti_sim.camera_model import DISTORTION_MODEL, EquirectangularCamera
 from nifti_sim.motion import DriveLimits
 from nifti_sim.simulator import CameraConfig, LaserConfig, Simulator
+from nifti_sim.sync import Barrier
 from nifti_sim.world import WorldError, load_world
 
 
@@ -38,7 +39,8 @@ class SimNode:
         self.world = load_world(rospy.get_param("~world", "tunnel_accident"))
         self.rate = float(rospy.get_param("~rate", 1.0))
         if not (math.isfinite(self.rate) and self.rate >= 0):
-            raise ValueError("parameter ~rate must be >= 0 (0 = as fast as possible), got %r" % self.rate)
+            raise ValueError("parameter ~rate must be >= 0 (0 = synchronous, as fast as the stack allows), got %r"
+                             % self.rate)
         self.step = positive("step", 0.02)
         self.scan_period = 1.0 / positive("scan_rate", 10.0)
         self.camera_period = 1.0 / positive("camera_rate", 5.0)
@@ -83,10 +85,19 @@ class SimNode:
         self.tf = tf2_ros.TransformBroadcaster()
         self.static_tf = tf2_ros.StaticTransformBroadcaster()
         rospy.Subscriber("cmd_vel", Twist, self.on_cmd_vel, queue_size=1)
+        # Synchronous mode (rate 0): participants ack on /sim_sync/ack (README, "Synchronous stepping").
+        self.barrier = Barrier(positive("sync_timeout", 5.0))
+        self.sync_expect = [n for n in str(rospy.get_param("~sync_expect", "")).replace(",", " ").split() if n]
+        self.sync_startup_timeout = positive("sync_startup_timeout", 120.0)
+        self.scan_stamps = []
+        self._clock_sent = -math.inf
+        self.last_scan = None
+        if self.rate == 0:
+            rospy.Subscriber("/sim_sync/ack", SyncAck, self.on_sync_ack, queue_size=100)
         self._last_bad_command = -math.inf
         rospy.loginfo("nifti_sim: world '%s' (%s), %.0f x %.0f m, %d objects, rate %s", self.world.name,
                       self.world.path, *self.world.size_m, len(self.world.objects),
-                      "max" if self.rate == 0 else "%gx" % self.rate)
+                      "synchronous" if self.rate == 0 else "%gx" % self.rate)
 
     # --- input ----------------------------------------------------------------------------------------
     def on_cmd_vel(self, msg):
@@ -96,6 +107,57 @@ class SimNode:
             self._last_bad_command = time.monotonic()
             rospy.logwarn("nifti_sim: ignoring cmd_vel with non-finite velocity (linear.x=%r, angular.z=%r)",
                           msg.linear.x, msg.angular.z)
+
+    def on_sync_ack(self, msg):
+        with self.lock:
+            change = self.barrier.ack(msg.participant, msg.stamp.to_sec(), msg.period, msg.leaving)
+        if change:
+            rospy.loginfo("nifti_sim: sync participant %s %s (period %s)", msg.participant, change,
+                          "every scan" if msg.period == 0 else "%.3f s" % msg.period)
+
+    def wait_for_stack(self, now):
+        """Synchronous mode: block until every participant lets the simulator step on from `now`. A scan
+        still not acked after a second is sent again (a subscriber that connected late missed it)."""
+        resent = time.monotonic()
+        while not rospy.is_shutdown():
+            with self.lock:
+                waiting, dropped = self.barrier.blocking(now, self.scan_stamps, time.monotonic())
+                oldest = self.barrier.oldest_scan_needed()
+                self.scan_stamps = [t for t in self.scan_stamps if t > oldest - 1e-6]
+            for name in dropped:
+                rospy.logerr("nifti_sim: sync participant %s did not ack for %.1f s: dropped from the barrier "
+                             "(it joins again with its next ack)", name, self.barrier.timeout)
+            if not waiting:
+                return
+            self.repeat_clock()
+            if time.monotonic() - resent > 1.0 and self.last_scan is not None:
+                resent = time.monotonic()
+                with self.lock:
+                    waits_for_scan = any(self.barrier.participants[n].period == 0 for n in waiting
+                                         if n in self.barrier.participants)
+                if waits_for_scan:
+                    self.scan_pub.publish(self.last_scan)
+            time.sleep(0.0005)
+
+    def repeat_clock(self):
+        """While the simulator waits, /clock is repeated, so that nodes that start now learn the time."""
+        now = time.monotonic()
+        if now - self._clock_sent > 0.1:
+            self.clock_pub.publish(Clock(clock=self.stamp()))
+            self._clock_sent = now
+
+    def wait_for_participants(self):
+        """Synchronous mode: before the first step, wait for the expected participants' first acks."""
+        deadline = time.monotonic() + self.sync_startup_timeout
+        while not rospy.is_shutdown() and time.monotonic() < deadline:
+            with self.lock:
+                missing = [n for n in self.sync_expect if n not in self.barrier.participants]
+            if not missing:
+                return
+            self.repeat_clock()
+            time.sleep(0.05)
+        rospy.logerr("nifti_sim: sync participants %s did not join within %.0f s; stepping without them",
+                     ", ".join(missing), self.sync_startup_timeout)
 
     # --- output ---------------------------------------------------------------------------------------
     def stamp(self):
@@ -184,6 +246,7 @@ class SimNode:
         msg.range_min, msg.range_max = laser.range_min, laser.range_max
         msg.ranges = ranges.tolist()
         self.scan_pub.publish(msg)
+        self.last_scan = msg
 
     def publish_image(self, stamp):
         with self.lock:
@@ -222,8 +285,12 @@ class SimNode:
         self.clock_pub.publish(Clock(clock=self.stamp()))
         self.publish_static()
         next_scan = next_image = 0.0
+        if self.rate == 0 and self.sync_expect:
+            self.wait_for_participants()
         wall_start = time.monotonic()
         while not rospy.is_shutdown():
+            if self.rate == 0:
+                self.wait_for_stack(self.stamp().to_sec())  # the clock as published, to the nanosecond
             with self.lock:
                 collision = self.sim.step(self.step)
             stamp = self.stamp()
@@ -235,6 +302,9 @@ class SimNode:
                 self.collision_pub.publish(msg)
             if self.sim.time + 1e-9 >= next_scan:
                 next_scan += self.scan_period
+                if self.rate == 0:
+                    with self.lock:
+                        self.scan_stamps.append(stamp.to_sec())
                 self.publish_scan(stamp)
             if self.sim.time + 1e-9 >= next_image:
                 next_image += self.camera_period

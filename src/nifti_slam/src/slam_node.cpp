@@ -5,6 +5,7 @@
 #include <nav_msgs/MapMetaData.h>
 #include <nav_msgs/OccupancyGrid.h>
 #include <nifti_msgs/SaveMap.h>
+#include <nifti_msgs/SyncAck.h>
 #include <ros/callback_queue.h>
 #include <ros/ros.h>
 #include <sensor_msgs/LaserScan.h>
@@ -54,6 +55,15 @@ class SlamNode {
     private_nh_.param("transform_publish_period", transform_period_, 0.05);
     private_nh_.param("transform_tolerance", transform_tolerance_, 0.1);
     private_nh_.param("tf_timeout", tf_timeout_, 0.2);
+    // Synchronous simulation (nifti_sim rate 0): ack every scan once it is processed (or skipped).
+    bool sync = false;
+    ros::param::param<bool>("/sim_sync/enabled", sync, false);
+    private_nh_.param("sync", sync, sync);
+    if (sync) {
+      tf_timeout_ = 0.0;  // simulated time stands while a scan is processed: never wait on it
+      sync_pub_ = nh_.advertise<nifti_msgs::SyncAck>("/sim_sync/ack", 10, true);
+      ackScan(ros::Time(0));
+    }
 
     map_pub_ = nh_.advertise<nav_msgs::OccupancyGrid>("map", 1, true);
     metadata_pub_ = nh_.advertise<nav_msgs::MapMetaData>("map_metadata", 1, true);
@@ -76,7 +86,24 @@ class SlamNode {
   }
 
  private:
+  void ackScan(const ros::Time& stamp) {
+    if (!sync_pub_) return;
+    nifti_msgs::SyncAck ack;
+    ack.participant = ros::this_node::getName();
+    ack.stamp = stamp;
+    ack.period = 0.0;
+    sync_pub_.publish(ack);
+  }
+
+  // Acks the scan on every way out of onScan, processed or skipped.
+  struct ScanAck {
+    SlamNode* node;
+    ros::Time stamp;
+    ~ScanAck() { node->ackScan(stamp); }
+  };
+
   void onScan(const sensor_msgs::LaserScan::ConstPtr& msg) {
+    const ScanAck ack{this, msg->header.stamp};
     const std::string problem = checkScan(*msg);
     if (!problem.empty()) {
       ROS_WARN_THROTTLE(5.0, "nifti_slam: rejecting scan: %s", problem.c_str());
@@ -258,6 +285,7 @@ class SlamNode {
   tf2_ros::Buffer tf_buffer_;
   tf2_ros::TransformListener tf_listener_;
   tf2_ros::TransformBroadcaster tf_broadcaster_;
+  ros::Publisher sync_pub_;
   ros::CallbackQueue tf_queue_;
   std::unique_ptr<ros::AsyncSpinner> tf_spinner_;
   ros::Timer tf_timer_;
