@@ -83,9 +83,9 @@ class OcuNode:
         rospy.Timer(rospy.Duration(1.0 / params.pose_rate), self.publish_pose)
         rospy.Timer(rospy.Duration(params.status_period), self.poll_status)
 
-    def push(self, key, message, retain=True):
+    def push(self, key, message):
         """Hand a message to the hub on the asyncio loop (ROS callbacks run in rospy's threads)."""
-        self.call_on_loop(self.hub.publish, key, message, retain)
+        self.call_on_loop(self.hub.publish, key, message)
 
     def call_on_loop(self, function, *args):
         try:

@@ -21,6 +21,11 @@ def encode_text(message):
     return json.dumps(message, separators=(",", ":"))
 
 
+def _tile_layer(key):
+    """The layer of a tile's key ("tile", layer, x0, y0); None for other keys."""
+    return key[1] if isinstance(key, tuple) and key[0] == "tile" else None
+
+
 class Outbox:
     def __init__(self, max_pending_bytes=16 << 20):
         self.max_pending_bytes = max_pending_bytes
@@ -28,8 +33,6 @@ class Outbox:
         self._bytes = 0
         self.event = asyncio.Event()
         self.overflowed = False
-        self.sent_bytes = 0
-        self.sent_messages = 0
 
     def put(self, key, data):
         old = self._pending.pop(key, None)
@@ -42,7 +45,7 @@ class Outbox:
         self.event.set()
 
     def drop_layer(self, layer):
-        for key in [k for k in self._pending if isinstance(k, tuple) and k[:2] == ("tile", layer)]:
+        for key in [k for k in self._pending if _tile_layer(k) == layer]:
             self._bytes -= len(self._pending.pop(key))
 
     def take(self):
@@ -52,9 +55,6 @@ class Outbox:
         self.event.clear()
         return items
 
-    def __len__(self):
-        return len(self._pending)
-
 
 class Hub:
     def __init__(self, max_pending_bytes=16 << 20):
@@ -63,14 +63,14 @@ class Hub:
         self.clients = set()
 
     # --- state in ---------------------------------------------------------------------------------
-    def publish(self, key, message, retain=True):
-        """A JSON message (dict) or an encoded frame (str / bytes) under key, to every page."""
+    def publish(self, key, message):
+        """A JSON message (dict) or an encoded frame (str / bytes) under key, to every page; kept for pages
+        that connect later."""
         data = encode_text(message) if isinstance(message, dict) else message
-        if retain and self._state.get(key) == data:
+        if self._state.get(key) == data:
             return                            # unchanged: nothing to send
-        if retain:
-            self._state.pop(key, None)
-            self._state[key] = data
+        self._state.pop(key, None)
+        self._state[key] = data
         for box in self.clients:
             box.put(key, data)
 
@@ -79,7 +79,7 @@ class Hub:
         page drops the layer first (a fresh map_info, then every tile)."""
         info_key = ("map_info", layer)
         if reset:
-            for key in [k for k in self._state if isinstance(k, tuple) and k[:2] == ("tile", layer)]:
+            for key in [k for k in self._state if _tile_layer(k) == layer]:
                 del self._state[key]
             for box in self.clients:
                 box.drop_layer(layer)
@@ -99,10 +99,10 @@ class Hub:
                 box.put(key, self._state[key])
         for layer in ("map", "regions"):
             for key, data in self._state.items():
-                if isinstance(key, tuple) and key[:2] == ("tile", layer):
+                if _tile_layer(key) == layer:
                     box.put(key, data)
         for key, data in self._state.items():
-            if key not in _FIRST and not (isinstance(key, tuple) and key[0] == "tile"):
+            if key not in _FIRST and _tile_layer(key) is None:
                 box.put(key, data)
         self.clients.add(box)
         return box

@@ -144,8 +144,6 @@ class OcuServer:
                 for data in box.take():
                     send = ws.send_str if isinstance(data, str) else ws.send_bytes
                     await asyncio.wait_for(send(data), self.send_timeout)
-                    box.sent_messages += 1
-                    box.sent_bytes += len(data)
         except asyncio.TimeoutError:
             self.log("OCU: a page did not read for %.0f s; closing it" % self.send_timeout)
             await ws.close(code=1013, message=b"send timeout")
