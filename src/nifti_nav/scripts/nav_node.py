@@ -271,27 +271,25 @@ class NavNode:
             self.sync_pub.publish(SyncAck(participant=rospy.get_name(), stamp=horizon, period=1.0 / self.rate_hz))
 
     def tick(self, rate):
-        """rate.sleep() of a motion loop. Synchronous mode: this control cycle is done, acked with its wake-up,
-        and the wait is on the clock reaching exactly that time (rospy's sleep may aim a hair later)."""
+        """rate.sleep() of a motion loop; in synchronous mode this control cycle is done (sleep_until)."""
         if self.sync_pub is None:
             rate.sleep()
             return
         wake = max(rate.last_time + rate.sleep_dur, rospy.Time.now())
-        self.ack_until(wake)
-        self.wait_for_clock(wake)
+        self.sleep_until(wake)
         rate.last_time = wake
 
     def pause(self, seconds):
-        """rospy.sleep(seconds), acked in synchronous mode."""
+        """rospy.sleep(seconds); in synchronous mode acked (sleep_until)."""
         if self.sync_pub is None:
             rospy.sleep(seconds)
             return
-        wake = rospy.Time.now() + rospy.Duration(seconds)
-        self.ack_until(wake)
-        self.wait_for_clock(wake)
+        self.sleep_until(rospy.Time.now() + rospy.Duration(seconds))
 
-    @staticmethod
-    def wait_for_clock(wake):
+    def sleep_until(self, wake):
+        """Synchronous mode: ack `wake`, then wait for the clock to reach exactly it (rospy's sleep may aim
+        a hair later than the time acked, and the simulator would then wait on us for ever)."""
+        self.ack_until(wake)
         while not rospy.is_shutdown() and rospy.Time.now() < wake:
             time.sleep(0.0005)
 

@@ -89,7 +89,6 @@ class SimNode:
         self.barrier = Barrier(positive("sync_timeout", 5.0))
         self.sync_expect = [n for n in str(rospy.get_param("~sync_expect", "")).replace(",", " ").split() if n]
         self.sync_startup_timeout = positive("sync_startup_timeout", 120.0)
-        self.scan_stamps = []
         self._clock_sent = -math.inf
         self.last_scan = None
         if self.rate == 0:
@@ -121,9 +120,7 @@ class SimNode:
         resent = time.monotonic()
         while not rospy.is_shutdown():
             with self.lock:
-                waiting, dropped = self.barrier.blocking(now, self.scan_stamps, time.monotonic())
-                oldest = self.barrier.oldest_scan_needed()
-                self.scan_stamps = [t for t in self.scan_stamps if t > oldest - 1e-6]
+                waiting, dropped = self.barrier.blocking(now, time.monotonic())
             for name in dropped:
                 rospy.logerr("nifti_sim: sync participant %s did not ack for %.1f s: dropped from the barrier "
                              "(it joins again with its next ack)", name, self.barrier.timeout)
@@ -133,8 +130,7 @@ class SimNode:
             if time.monotonic() - resent > 1.0 and self.last_scan is not None:
                 resent = time.monotonic()
                 with self.lock:
-                    waits_for_scan = any(self.barrier.participants[n].period == 0 for n in waiting
-                                         if n in self.barrier.participants)
+                    waits_for_scan = self.barrier.waits_for_a_scan(waiting)
                 if waits_for_scan:
                     self.scan_pub.publish(self.last_scan)
             time.sleep(0.0005)
@@ -304,7 +300,7 @@ class SimNode:
                 next_scan += self.scan_period
                 if self.rate == 0:
                     with self.lock:
-                        self.scan_stamps.append(stamp.to_sec())
+                        self.barrier.scan_published(stamp.to_sec())
                 self.publish_scan(stamp)
             if self.sim.time + 1e-9 >= next_image:
                 next_image += self.camera_period

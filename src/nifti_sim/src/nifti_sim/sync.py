@@ -3,8 +3,9 @@
 A periodic participant (period > 0) acks a horizon: its next wake-up. The simulator keeps stepping while its
 time is before every horizon, so it reaches (or passes by less than a step) the time the participant waits
 for, then waits for its next ack. A scan participant (period 0) acks the stamp of the last scan it
-processed: the simulator does not step while a scan it published is not acked yet. A participant the simulator has waited
-on for `timeout` wall seconds is dropped (and reported); it joins again with its next ack.
+processed: the simulator does not step while a scan it published (`scan_published`) is not acked yet. A
+participant the simulator has waited on for `timeout` wall seconds is dropped (and reported); it joins again
+with its next ack.
 """
 from dataclasses import dataclass
 
@@ -24,6 +25,15 @@ class Barrier:
     def __init__(self, timeout=5.0):
         self.timeout = float(timeout)
         self.participants = {}
+        self.scans = []               # stamps of published scans some scan participant has not acked yet
+
+    def scan_published(self, stamp):
+        self.scans.append(float(stamp))
+        self._forget_acked_scans()
+
+    def _forget_acked_scans(self):
+        oldest = min((p.stamp for p in self.participants.values() if p.period == 0), default=float("inf"))
+        self.scans = [t for t in self.scans if t > oldest + EPS]
 
     def ack(self, name, stamp, period, leaving=False):
         """Record an ack; returns "joined", "left" or "" (an update)."""
@@ -36,19 +46,20 @@ class Barrier:
         known.period = float(period)
         known.stamp = max(known.stamp, float(stamp))
         known.waiting_since = None
+        self._forget_acked_scans()
         return ""
 
-    def holds(self, participant, now, scans):
-        """Whether the participant holds the step from simulated time `now` (scans: stamps published)."""
+    def holds(self, participant, now):
+        """Whether the participant holds the step from simulated time `now`."""
         if participant.period > 0:
             return now >= participant.stamp  # exact: a clock a hair short of it must step once more
-        return any(s > participant.stamp + EPS for s in scans)
+        return any(s > participant.stamp + EPS for s in self.scans)
 
-    def blocking(self, now, scans, wall_now):
+    def blocking(self, now, wall_now):
         """(names the next step from simulated time `now` waits on, names dropped now for timing out)."""
         waiting, dropped = [], []
         for name, p in list(self.participants.items()):
-            if not self.holds(p, now, scans):
+            if not self.holds(p, now):
                 p.waiting_since = None
                 continue
             if p.waiting_since is None:
@@ -60,7 +71,6 @@ class Barrier:
                 waiting.append(name)
         return waiting, dropped
 
-    def oldest_scan_needed(self):
-        """Scans older than this no participant needs (for trimming the simulator's list)."""
-        stamps = [p.stamp for p in self.participants.values() if p.period == 0]
-        return min(stamps) if stamps else float("inf")
+    def waits_for_a_scan(self, names):
+        """Whether one of these participants is a scan participant (whose scan might have been lost)."""
+        return any(name in self.participants and self.participants[name].period == 0 for name in names)
