@@ -22,8 +22,6 @@ import json
 import math
 import os
 import re
-import signal
-import socket
 import subprocess
 import sys
 import time
@@ -33,12 +31,8 @@ import numpy as np
 from scipy import ndimage
 
 ROOT = Path(__file__).resolve().parents[2]
-
-
-def free_port():
-    with socket.socket() as s:
-        s.bind(("127.0.0.1", 0))
-        return s.getsockname()[1]
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from private_master import free_port, start_launch, stop_launch  # noqa: E402
 
 
 def reachable_free_area(world_name):
@@ -122,20 +116,15 @@ def run_world(world_name, rate, budget, workdir):
     port = free_port()
     env = dict(os.environ, ROS_MASTER_URI="http://127.0.0.1:%d" % port, ROS_HOME=str(workdir / "ros_home"))
     log = open(workdir / ("%s_launch.log" % label), "w")
-    launch = subprocess.Popen(["roslaunch", "-p", str(port), str(ROOT / "launch" / "sim_nav.launch"),
-                               "world:=" + world_name, "rate:=%g" % rate], env=env, stdout=log, stderr=subprocess.STDOUT,
-                              start_new_session=True)
+    launch = start_launch(["-p", str(port), str(ROOT / "launch" / "sim_nav.launch"), "world:=" + world_name,
+                           "rate:=%g" % rate], env, log)
     out = workdir / ("%s.npz" % label)
     try:
         time.sleep(5.0)
         subprocess.run([sys.executable, __file__, "--worker", world_name, "--rate", str(rate), "--budget",
                         str(budget), "--out", str(out)], env=env, check=True, timeout=budget / max(rate, 0.5) * 4 + 300)
     finally:
-        os.killpg(launch.pid, signal.SIGINT)
-        try:
-            launch.wait(timeout=30)
-        except subprocess.TimeoutExpired:
-            os.killpg(launch.pid, signal.SIGKILL)
+        stop_launch(launch)
         log.close()
     return dict(np.load(out, allow_pickle=True))
 

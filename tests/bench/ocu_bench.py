@@ -20,7 +20,6 @@ stop_latency_ms: Stop click to the zero /cmd_vel. Targets: map push < 50 ms, cam
 import argparse
 import json
 import os
-import socket
 import statistics
 import subprocess
 import sys
@@ -34,6 +33,8 @@ import numpy as np
 ROOT = Path(__file__).resolve().parents[2]
 for pkg in ("nifti_ocu", "nifti_toposeg"):
     sys.path.insert(0, str(ROOT / "src" / pkg / "src"))
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from private_master import free_port, start_launch, stop_launch  # noqa: E402
 from nifti_ocu import GridGeometry, TileLayer, occupancy_image, pack  # noqa: E402
 from nifti_toposeg import synthetic  # noqa: E402
 
@@ -89,12 +90,6 @@ def map_figures(repeats=3):
             "map_push_full_ms": round(statistics.median(full_ms), 2), "bytes_full_map": int(statistics.mean(full_bytes)),
             "json_map_ms": round(statistics.median(json_ms), 2),
             "json_bytes_per_map_update": int(statistics.mean(json_bytes)), "map_updates": len(maps) - 1}
-
-
-def free_port():
-    with socket.socket() as s:
-        s.bind(("127.0.0.1", 0))
-        return s.getsockname()[1]
 
 
 def cpu_seconds(pid):
@@ -193,20 +188,15 @@ def live_figures(world, seconds, commands):
     workdir = Path(tempfile.mkdtemp(prefix="ocu_bench_"))
     env = dict(os.environ, ROS_MASTER_URI="http://127.0.0.1:%d" % master, ROS_HOME=str(workdir / "ros_home"))
     with open(workdir / "launch.log", "w") as log:
-        launch = subprocess.Popen(["roslaunch", "-p", str(master), str(ROOT / "launch" / "demo.launch"),
-                                   "world:=" + world, "tour:=false", "ocu_port:=%d" % port, "ocu_token:=" + token],
-                                  env=env, stdout=log, stderr=subprocess.STDOUT, start_new_session=True)
+        launch = start_launch(["-p", str(master), str(ROOT / "launch" / "demo.launch"), "world:=" + world,
+                               "tour:=false", "ocu_port:=%d" % port, "ocu_token:=" + token], env, log)
         try:
             out = workdir / "live.json"
             subprocess.run([sys.executable, __file__, "--worker", str(port), token, str(seconds), str(commands), str(out)],
                            env=env, check=True, timeout=900)
             return json.loads(out.read_text())
         finally:
-            os.killpg(launch.pid, 2)
-            try:
-                launch.wait(30)
-            except subprocess.TimeoutExpired:
-                os.killpg(launch.pid, 9)
+            stop_launch(launch)
 
 
 def main():

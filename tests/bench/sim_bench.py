@@ -11,7 +11,6 @@ Targets (issue 3): scans_per_s >= 1000, panorama_ms <= 20, realtime_factor >= 5.
 import argparse
 import json
 import os
-import socket
 import subprocess
 import sys
 import time
@@ -20,6 +19,8 @@ from pathlib import Path
 import numpy as np
 
 ROOT = Path(__file__).resolve().parents[2]
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from private_master import free_port  # noqa: E402
 
 
 def numpy_scans(sim, count):
@@ -60,12 +61,6 @@ def kernel_figures(world_name, seconds):
     os.sched_setaffinity(0, range(os.cpu_count()))
     return {"scans_per_s": scans, "baseline_numpy_scans_per_s": baseline, "panorama_ms": 1000.0 / panoramas,
             "laser_beams": len(sim.laser_angles()), "panorama_pixels": 1024 * 256}
-
-
-def free_port():
-    with socket.socket() as s:
-        s.bind(("127.0.0.1", 0))
-        return s.getsockname()[1]
 
 
 def realtime_factor(world_name, seconds):
