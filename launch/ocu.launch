@@ -4,7 +4,7 @@
      base_link, /odom), /nav/path, /nav/frontiers, /localized_objects, the camera (/omnicam/image_raw with
      /bearing_detections), the plans (/planner/plan, /planner/history, /planner/status) and the dialogue
      (/dialogue/history). What the operator types, says (/speech/recognize), clicks and presses goes to
-     /dialogue/operator; direct control to /planner/direct. roslaunch launch/ocu.launch (with the rest running).
+     /dialogue/operator; direct control to /planner/direct; Stop also halts nav at once on /nav/halt. roslaunch launch/ocu.launch (with the rest running).
      Parameters: nifti_ocu.OcuParams (src/nifti_ocu/src/nifti_ocu/params.py, README). -->
 <launch>
   <!-- 127.0.0.1 serves this machine only; 0.0.0.0 every interface (the token still guards every request) -->
@@ -32,6 +32,7 @@
     <remap from="planner/direct" to="/planner/direct"/>
     <remap from="dialogue/history" to="/dialogue/history"/>
     <remap from="dialogue/operator" to="/dialogue/operator"/>
+    <remap from="halt" to="/nav/halt"/>
     <remap from="speech/recognize" to="/speech/recognize"/>
   </node>
 </launch>

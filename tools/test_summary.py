@@ -8,19 +8,29 @@ import xml.etree.ElementTree as ET
 from pathlib import Path
 
 
+def reason_of(problem, lines=6):
+    """The last lines of a failure's message and text: the assertion that failed, for a log's tail."""
+    text = '\n'.join(t for t in (problem.get('message') or '', problem.text or '') if t.strip())
+    kept = [line.rstrip() for line in text.strip().splitlines() if line.strip()][-lines:]
+    return '\n    '.join(kept) if kept else '(no message)'
+
+
 def count_results(path, failures_only=False):
-    """(passed, failed, skipped, failed test names) in one JUnit XML file."""
+    """(passed, failed, skipped, [(failed test name, its reason)]) in one JUnit XML file."""
     passed = failed = skipped = 0
     names = []
     try:
         root = ET.parse(path).getroot()
     except ET.ParseError as err:
-        return 0, 1, 0, ['%s (unreadable result file: %s)' % (path, err)]
+        return 0, 1, 0, [(str(path), 'unreadable result file: %s' % err)]
     for case in root.iter('testcase'):
         name = '%s.%s' % (case.get('classname', ''), case.get('name', ''))
-        if case.find('failure') is not None or case.find('error') is not None:
+        problem = case.find('failure')
+        if problem is None:
+            problem = case.find('error')
+        if problem is not None:
             failed += 1
-            names.append(name)
+            names.append((name, reason_of(problem)))
         elif failures_only:
             continue
         elif case.find('skipped') is not None:
@@ -49,8 +59,8 @@ def main(argv):
         total_failed += failed
         total_skipped += skipped
         failed_names += names
-    for name in failed_names:
-        print('FAILED: %s' % name)
+    for name, reason in failed_names:
+        print('FAILED: %s\n    %s' % (name, reason))
     line = '%d passed, %d failed' % (total_passed, total_failed)
     if total_skipped:
         line += ', %d skipped' % total_skipped

@@ -22,7 +22,19 @@ def test_counts_passed_failed_skipped(tmp_path):
     (tmp_path / 'r.xml').write_text(JUNIT)
     passed, failed, skipped, names = test_summary.count_results(tmp_path / 'r.xml')
     assert (passed, failed, skipped) == (1, 2, 1)
-    assert names == ['a.bad', 'a.broken']
+    assert names == [('a.bad', 'x'), ('a.broken', 'y')]
+
+
+def test_failure_reason_is_the_tail_of_message_and_text(tmp_path):
+    (tmp_path / 'r.xml').write_text('<testsuite><testcase classname="c" name="t"><failure message="boom">'
+                                    'Traceback\n  line 1\n  line 2\nAssertionError: 3 != 4\n</failure>'
+                                    '</testcase></testsuite>')
+    _, _, _, names = test_summary.count_results(tmp_path / 'r.xml')
+    assert names[0][0] == 'c.t'
+    assert names[0][1].splitlines()[-1].strip() == 'AssertionError: 3 != 4'
+    out = subprocess.run([sys.executable, str(ROOT / 'tools' / 'test_summary.py'), str(tmp_path)],
+                         capture_output=True, text=True)
+    assert 'FAILED: c.t' in out.stdout and 'AssertionError: 3 != 4' in out.stdout
 
 
 def test_unreadable_file_counts_as_failure(tmp_path):

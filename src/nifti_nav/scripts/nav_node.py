@@ -7,6 +7,8 @@ One motion runs at a time; a goal sent while another runs is aborted with a reas
 In: map (nav_msgs/OccupancyGrid), scan (sensor_msgs/LaserScan), topological_graph, planner_graph,
 tf map -> base_link.
 ~goal (geometry_msgs/PoseStamped, e.g. rviz's 2D Nav Goal on /nav/goal) starts a GotoPose to it.
+~halt (std_msgs/Empty, e.g. the OCU's Stop on /nav/halt): an emergency stop that bypasses the planner: a zero
+command at once and only zero commands until the next goal starts (the running goal ends when cancelled).
 Out: cmd_vel (geometry_msgs/Twist), ~path (nav_msgs/Path), ~frontiers (visualization_msgs/MarkerArray).
 Parameters (defaults): ~robot_radius 0.42 m (planning: footprint + margin), ~footprint_radius 0.40 m (the
 laser check of the arc ahead: the simulated robot's 0.35 m plus 5 cm for its unseen sides),
@@ -26,11 +28,15 @@ nothing),
 ~frontier_max_pocket_area 16 m^2 (explore: enclosed unknown pockets this small, inside objects or in their
 shadow, are no frontiers),
 ~frontier_time_per_m 2.0 s (explore: a frontier's timeout is frontier_timeout plus this per metre of path over
-max_linear), ~unreachable_retry 120 s (explore: a frontier without a path may be tried again after this),
+max_linear), ~frontier_gain_range 10 m, ~frontier_turn_cost 1.0 m/rad, ~frontier_travel_offset 2.0 m (explore: a
+frontier scores the unknown area seen from it within the gain range per metre of path, turn and offset; see
+nifti_nav.frontiers.FrontierScoring), ~unreachable_retry 120 s (explore: a frontier without a path may be tried again after this),
 ~max_input_age 0.5 s (a command that would move the robot is sent only while the latest scan and the pose
 from tf are younger than this; otherwise zero, with the reason in the log),
 ~sync (default: /sim_sync/enabled, set by sim.launch at rate 0): take part in the simulator's synchronous
-mode, acking on /sim_sync/ack the simulated time up to which the simulator may step without a new command,
+mode, acking on /sim_sync/ack the simulated time up to which the simulator may step without a new command;
+otherwise control cycles that start more than a period late are counted and warned about every 10 s (the stack
+lags behind the clock),
 ~map_frame map, ~odom_frame odom, ~base_frame base_link.
 """
 import collections
@@ -46,7 +52,7 @@ import tf2_ros
 from geometry_msgs.msg import Point, PoseStamped, Twist
 from nav_msgs.msg import OccupancyGrid, Path
 from sensor_msgs.msg import LaserScan
-from std_msgs.msg import ColorRGBA
+from std_msgs.msg import ColorRGBA, Empty
 from visualization_msgs.msg import Marker, MarkerArray
 
 from nifti_msgs.msg import (Collision, ExploreAction, ExploreFeedback, ExploreResult, GotoNodeAction, GotoNodeFeedback,
@@ -55,8 +61,9 @@ from nifti_msgs.msg import (Collision, ExploreAction, ExploreFeedback, ExploreRe
                             MoveFeedback, MoveGoal, MoveResult, SyncAck, TopologicalGraph)
 from nifti_nav.costmap import CostmapParams, build_costmap
 from nifti_nav.follower import PurePursuit, clear_alternative, points_blocked, scan_points
-from nifti_nav.freshness import stale_input
-from nifti_nav.frontiers import choose_frontier, find_frontiers, frontier_open_fraction, frontier_points
+from nifti_nav.freshness import CycleLag, stale_input
+from nifti_nav.frontiers import (FrontierScoring, choose_frontier, find_frontiers, frontier_open_fraction,
+                                 frontier_points)
 from nifti_nav.planner import nearest_free_point, plan
 from nifti_nav.primitives import motion_is_free, plan_motion
 
@@ -90,6 +97,7 @@ class NavNode:
             raise ValueError("footprint_radius must be in (0, robot_radius], got %r" % self.footprint_radius)
         self.footprint_clearing = float(p("footprint_clearing_radius", self.costmap_params.robot_radius + 0.15))
         self.rate_hz = float(p("control_rate", 10.0))
+        self.cycle_lag = CycleLag(1.0 / self.rate_hz)  # free-running simulation: warn when cycles run late
         self.default_timeout = float(p("default_timeout", 120.0))
         self.replan_period = float(p("replan_period", 2.0))
         self.blocked_horizon = float(p("blocked_horizon", 1.0))
@@ -105,6 +113,10 @@ class NavNode:
         self.frontier_seen_fraction = float(p("frontier_seen_fraction", 0.25))
         self.frontier_max_pocket = float(p("frontier_max_pocket_area", 16.0))
         self.frontier_time_per_m = float(p("frontier_time_per_m", 2.0))
+        self.frontier_scoring = FrontierScoring(gain_range=float(p("frontier_gain_range", 10.0)),
+                                                turn_cost=float(p("frontier_turn_cost", 1.0)),
+                                                travel_offset=float(p("frontier_travel_offset", 2.0)))
+        self.frontier_scoring.validate()
         self.unreachable_retry = float(p("unreachable_retry", 120.0))
         self.obstacle_memory = float(p("obstacle_memory", 15.0))
         self.node_goal_radius = float(p("node_goal_radius", 2.0))
@@ -157,6 +169,7 @@ class NavNode:
         # rviz's "2D Nav Goal" tool: a pose on ~goal becomes a GotoPose goal (replacing the one running).
         self.goal_client = actionlib.SimpleActionClient(rospy.resolve_name("~goto_pose"), GotoPoseAction)
         rospy.Subscriber("~goal", PoseStamped, self.on_goal, queue_size=1)
+        rospy.Subscriber("~halt", Empty, self.on_halt, queue_size=1)
         rospy.loginfo("nav: robot radius %.2f m, %.1f Hz control, unknown space %s",
                       self.costmap_params.robot_radius, self.rate_hz,
                       "traversable" if self.costmap_params.unknown_traversable else "blocked")
@@ -273,6 +286,11 @@ class NavNode:
     def tick(self, rate):
         """rate.sleep() of a motion loop; in synchronous mode this control cycle is done (sleep_until)."""
         if self.sync_pub is None:
+            now = rospy.get_time()
+            self.cycle_lag.cycle((rate.last_time + rate.sleep_dur).to_sec(), now)
+            lag = self.cycle_lag.report(now)
+            if lag:
+                rospy.logwarn("nav: %s", lag)
             rate.sleep()
             return
         wake = max(rate.last_time + rate.sleep_dur, rospy.Time.now())
@@ -326,6 +344,10 @@ class NavNode:
         with self.command_lock:
             self.halted = True
             self.cmd_pub.publish(Twist())
+
+    def on_halt(self, _msg):
+        self.halt()
+        rospy.logwarn("nav: halted on ~halt: zero commands until the next goal")
 
     def stop(self):
         self.send(0.0, 0.0)
@@ -735,7 +757,8 @@ class NavNode:
             self.publish_frontiers(frontiers)
             now = rospy.Time.now().to_sec()
             blacklist = [entry for entry in blacklist if entry[3] > now]
-            choice = choose_frontier(frontiers, pose[:2], costmap, [entry[:3] for entry in blacklist])
+            choice = choose_frontier(frontiers, pose[:2], costmap, [entry[:3] for entry in blacklist],
+                                     self.frontier_scoring, robot_yaw=pose[2])
             if choice is None and self.forget_obstacles():
                 continue  # what the laser marked may have closed the way: look again on the map alone
             if choice is None and any(math.isfinite(entry[3]) for entry in blacklist):

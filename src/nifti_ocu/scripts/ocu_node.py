@@ -8,7 +8,8 @@ In: `map` (nav_msgs/OccupancyGrid), `region_labels` (nifti_msgs/RegionLabelMap),
 (visualization_msgs/MarkerArray), `omnicam/image_raw` (sensor_msgs/Image), `bearing_detections`
 (nifti_msgs/BearingDetectionArray), `planner/plan` (nifti_msgs/Plan), `planner/history` (nifti_msgs/PlanHistory),
 `dialogue/history` (nifti_msgs/DialogueHistory), `odom` (nav_msgs/Odometry: speed), tf map_frame -> base_frame.
-Out: `dialogue/operator` (nifti_msgs/OperatorTurn: typed and recognized utterances, map clicks, buttons).
+Out: `dialogue/operator` (nifti_msgs/OperatorTurn: typed and recognized utterances, map clicks, buttons),
+`halt` (std_msgs/Empty: the Stop button halts the robot at once, before its "stop" reaches the dialogue).
 Services used: `planner/status` (components, queued tasks), `planner/direct` (direct control moves),
 `speech/recognize` (nifti_msgs/Recognize: the page's push-to-talk audio).
 Parameters: every field of nifti_ocu.OcuParams as ~<name> (documented there and in the README).
@@ -26,6 +27,7 @@ from geometry_msgs.msg import PointStamped
 from nav_msgs.msg import OccupancyGrid, Odometry, Path
 from rospy.numpy_msg import numpy_msg
 from sensor_msgs.msg import Image
+from std_msgs.msg import Empty
 from visualization_msgs.msg import MarkerArray
 
 from nifti_msgs.msg import (BearingDetectionArray, DialogueHistory, LocalizedObjectArray, OperatorTurn, Plan,
@@ -64,6 +66,7 @@ class OcuNode:
         self.tf_listener = tf2_ros.TransformListener(self.tf_buffer)
 
         self.operator_pub = rospy.Publisher("dialogue/operator", OperatorTurn, queue_size=10)
+        self.halt_pub = rospy.Publisher("halt", Empty, queue_size=1)
         self.status_srv = rospy.ServiceProxy("planner/status", GetPlannerStatus)
         self.direct_srv = rospy.ServiceProxy("planner/direct", PostTask)
         self.recognize_srv = rospy.ServiceProxy("speech/recognize", Recognize)
@@ -214,6 +217,8 @@ class OcuNode:
 
     # --- commands from the page ---------------------------------------------------------------------
     async def handle(self, command, reply):
+        if command.type == "button" and command.name == "stop":
+            self.halt_pub.publish(Empty())  # no queue behind other commands: the robot stops now
         return await self.loop.run_in_executor(self.executor, self.execute, command, reply)
 
     def execute(self, command, reply):

@@ -55,6 +55,7 @@ class SlamNode {
     private_nh_.param("transform_publish_period", transform_period_, 0.05);
     private_nh_.param("transform_tolerance", transform_tolerance_, 0.1);
     private_nh_.param("tf_timeout", tf_timeout_, 0.2);
+    private_nh_.param("lag_warning", lag_warning_, 0.2);
     // Synchronous simulation (nifti_sim rate 0): ack every scan once it is processed (or skipped).
     bool sync = false;
     ros::param::param<bool>("/sim_sync/enabled", sync, false);
@@ -86,8 +87,18 @@ class SlamNode {
   }
 
  private:
+  // Free-running simulation: a scan done later than ~lag_warning after its stamp means the filter lags
+  // behind the clock (it then skips scans). Synchronous mode acks it instead.
   void ackScan(const ros::Time& stamp) {
-    if (!sync_pub_) return;
+    if (!sync_pub_) {
+      const double lag = (ros::Time::now() - stamp).toSec();
+      if (lag_warning_ > 0.0 && lag > lag_warning_) {
+        ROS_WARN_THROTTLE(10.0, "nifti_slam: a scan done %.2f s after its stamp (more than ~lag_warning %.2f s): "
+                          "SLAM lags behind the clock (a loaded CPU? rate:=0 steps the simulator only as the "
+                          "stack keeps up)", lag, lag_warning_);
+      }
+      return;
+    }
     nifti_msgs::SyncAck ack;
     ack.participant = ros::this_node::getName();
     ack.stamp = stamp;
@@ -299,7 +310,7 @@ class SlamNode {
   std::string map_frame_, odom_frame_, base_frame_, laser_frame_;
   size_t beam_count_ = 0;
   size_t odometry_jumps_ = 0;
-  double map_update_interval_, transform_period_, transform_tolerance_, tf_timeout_;
+  double map_update_interval_, transform_period_, transform_tolerance_, tf_timeout_, lag_warning_;
   ros::Time last_scan_stamp_, last_map_publish_;
   std::mutex transform_mutex_;  // guards map_to_odom_ and have_transform_ for the tf thread
   Pose2D map_to_odom_;

@@ -1,8 +1,10 @@
 """Frontier detection and selection for exploration.
 
 A frontier cell is a known free cell with an unknown 4-neighbour. Frontier cells are
-grouped into 8-connected clusters; small clusters are dropped. choose_frontier() trades
-the information gain of a frontier (its length) against the A* path length to reach it.
+grouped into 8-connected clusters; small clusters are dropped. choose_frontier() scores each
+frontier next-best-view style: the unknown area a sensor would see from the point the robot
+drives to (rays cast up to the sensor's range, stopped by occupied cells), per metre of
+travel to it (A* path, plus a cost for turning away from the robot's heading).
 """
 
 import math
@@ -35,6 +37,35 @@ class Frontier:
 
 
 @dataclass
+class FrontierScoring:
+    """How choose_frontier() values a frontier: score = gain / (path length + turn_cost * turn + travel_offset).
+
+    Attributes:
+        gain_range: sensor range [m] within which unknown area counts as seen from a target.
+        rays: rays cast over 360 degrees to find that area.
+        turn_cost: metres of travel that one radian of turning, from the robot's heading to the path's first
+            metre, costs (turning back costs pi times this).
+        travel_offset: metres added to every travel cost, so that a frontier next to the robot does not
+            score without bound.
+    """
+
+    gain_range: float = 10.0
+    rays: int = 360
+    turn_cost: float = 1.0
+    travel_offset: float = 2.0
+
+    def validate(self):
+        for name in ("gain_range", "turn_cost", "travel_offset"):
+            value = getattr(self, name)
+            if not (isinstance(value, (int, float)) and math.isfinite(value) and value >= 0):
+                raise ValueError(f"{name} must be a finite number >= 0, got {value!r}")
+        if self.gain_range <= 0 or self.travel_offset <= 0:
+            raise ValueError("gain_range and travel_offset must be > 0")
+        if not (isinstance(self.rays, int) and self.rays >= 8):
+            raise ValueError(f"rays must be an integer >= 8, got {self.rays!r}")
+
+
+@dataclass
 class FrontierChoice:
     """The frontier picked by choose_frontier().
 
@@ -42,12 +73,16 @@ class FrontierChoice:
         frontier: the chosen Frontier.
         target_xy: reachable world point on the frontier the robot should drive to [m].
         plan: the PlanResult from the robot to target_xy.
-        score: gain_weight * length_m - distance_weight * plan.length_m.
+        gain_m2: unknown area visible from target_xy [m^2] (visible_unknown_area).
+        turn: radians the robot turns from its heading onto the path (0 without a heading).
+        score: gain_m2 / (plan.length_m + turn_cost * turn + travel_offset) (FrontierScoring).
     """
 
     frontier: Frontier
     target_xy: tuple
     plan: PlanResult
+    gain_m2: float
+    turn: float
     score: float
 
 
@@ -130,15 +165,52 @@ def _frontier_target(frontier, costmap, reach_m):
     return costmap.cell_to_world(int(nearest[0]), int(nearest[1]))
 
 
-def choose_frontier(frontiers, robot_xy, costmap, blacklist=(), gain_weight=1.0,
-                    distance_weight=1.0) -> Optional[FrontierChoice]:
-    """Picks the frontier maximising gain_weight * length_m - distance_weight * path length.
+def visible_unknown_area(costmap, xy, max_range, rays=360):
+    """Area [m^2] of the unknown cells within max_range of world point xy that a sensor there would see:
+    along `rays` rays over 360 degrees up to the first occupied cell (unknown cells do not block: they may
+    be free). Each cell counts once."""
+    angles = np.linspace(0.0, 2.0 * math.pi, rays, endpoint=False)
+    steps = np.arange(0.5, max_range / costmap.resolution, 0.7) * costmap.resolution
+    xs = xy[0] + np.cos(angles)[:, None] * steps[None, :]
+    ys = xy[1] + np.sin(angles)[:, None] * steps[None, :]
+    rows, cols, inside = costmap.points_to_cells(np.stack([xs.ravel(), ys.ravel()], axis=1))
+    rows, cols, inside = rows.reshape(xs.shape), cols.reshape(xs.shape), inside.reshape(xs.shape)
+    rows, cols = np.where(inside, rows, 0), np.where(inside, cols, 0)
+    occupied = inside & (costmap.grid[rows, cols] >= costmap.params.occupied_threshold)
+    open_ray = ~np.logical_or.accumulate(occupied, axis=1)  # a ray ends at its first occupied cell
+    seen = open_ray & inside & costmap.unknown[rows, cols]
+    cells = np.unique(rows[seen] * costmap.shape[1] + cols[seen])
+    # Off the grid all is unknown: each ray sample there stands for its share of the annulus.
+    sample_area = (0.7 * costmap.resolution) * (2.0 * math.pi / rays) * steps
+    off_grid = float(np.sum(np.where(open_ray & ~inside, sample_area[None, :], 0.0)))
+    return len(cells) * costmap.resolution ** 2 + off_grid
+
+
+def _turn(path, robot_yaw, look=1.0):
+    """Radians from robot_yaw to the direction of the path's first `look` metres (0 for a path too short)."""
+    if robot_yaw is None or len(path) < 2:
+        return 0.0
+    x0, y0 = path[0]
+    for x, y in path[1:]:
+        if math.hypot(x - x0, y - y0) >= look:
+            break
+    if math.hypot(x - x0, y - y0) < 1e-6:
+        return 0.0
+    heading = math.atan2(y - y0, x - x0)
+    return abs(math.atan2(math.sin(heading - robot_yaw), math.cos(heading - robot_yaw)))
+
+
+def choose_frontier(frontiers, robot_xy, costmap, blacklist=(), scoring=None,
+                    robot_yaw=None) -> Optional[FrontierChoice]:
+    """Picks the frontier with the most unknown area seen per metre of travel (FrontierScoring).
 
     The robot drives to the non-lethal cell nearest to the centroid among those within
-    robot_radius + 2 cells of the frontier. Frontiers whose centroid lies within a
-    blacklist entry (x, y, radius) are skipped, as are unreachable ones. Returns None when
-    no frontier is left.
+    robot_radius + 2 cells of the frontier; the gain is the unknown area visible from there.
+    Frontiers whose centroid lies within a blacklist entry (x, y, radius) are skipped, as are
+    unreachable ones. Returns None when no frontier is left.
     """
+    scoring = scoring or FrontierScoring()
+    scoring.validate()
     reach_m = costmap.params.robot_radius + 2.0 * costmap.resolution
     reachable = _reachable_cells(costmap, robot_xy)
     candidates = []
@@ -148,21 +220,23 @@ def choose_frontier(frontiers, robot_xy, costmap, blacklist=(), gain_weight=1.0,
         target = _frontier_target(frontier, costmap, reach_m)
         if target is None or (reachable is not None and not reachable[costmap.world_to_cell(*target)]):
             continue
-        # A path is never shorter than the straight line: this score bounds the real one from above.
-        bound = gain_weight * frontier.length_m - distance_weight * math.hypot(target[0] - robot_xy[0],
-                                                                               target[1] - robot_xy[1])
-        candidates.append((bound, frontier, target))
+        gain = visible_unknown_area(costmap, target, scoring.gain_range, scoring.rays)
+        # A path is never shorter than the straight line, nor a turn below 0: this bounds the score from above.
+        bound = gain / (math.hypot(target[0] - robot_xy[0], target[1] - robot_xy[1]) + scoring.travel_offset)
+        candidates.append((bound, gain, frontier, target))
     candidates.sort(key=lambda c: -c[0])
     best = None
-    for bound, frontier, target in candidates:
+    for bound, gain, frontier, target in candidates:
         if best is not None and bound <= best.score:
             break  # no remaining frontier can beat the best one
         result = plan(costmap, robot_xy, target)
         if not result.ok:
             continue
-        score = gain_weight * frontier.length_m - distance_weight * result.length_m
+        turn = _turn(result.path, robot_yaw)
+        score = gain / (result.length_m + scoring.turn_cost * turn + scoring.travel_offset)
         if best is None or score > best.score:
-            best = FrontierChoice(frontier=frontier, target_xy=target, plan=result, score=score)
+            best = FrontierChoice(frontier=frontier, target_xy=target, plan=result, gain_m2=gain, turn=turn,
+                                  score=score)
     return best
 
 

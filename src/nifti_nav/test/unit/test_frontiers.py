@@ -2,8 +2,10 @@ import numpy as np
 import pytest
 
 from nifti_nav.costmap import build_costmap
-from nifti_nav.frontiers import (choose_frontier, find_frontiers, frontier_mask, frontier_open_fraction,
-                                 frontier_points)
+import math
+
+from nifti_nav.frontiers import (FrontierScoring, choose_frontier, find_frontiers, frontier_mask,
+                                 frontier_open_fraction, frontier_points, visible_unknown_area)
 
 RESOLUTION = 0.1
 
@@ -56,7 +58,8 @@ def test_choose_frontier_prefers_the_near_one_and_honours_blacklist():
     assert choice.frontier is upper
     assert choice.plan.ok and not costmap.is_lethal_point(*choice.target_xy)
     assert np.hypot(choice.target_xy[0] - 2.95, choice.target_xy[1] - 3.25) < 0.8
-    assert choice.score == pytest.approx(upper.length_m - choice.plan.length_m)
+    assert choice.gain_m2 > 1.0 and choice.turn == 0.0
+    assert choice.score == pytest.approx(choice.gain_m2 / (choice.plan.length_m + FrontierScoring().travel_offset))
 
     blacklisted = choose_frontier(frontiers, robot, costmap, blacklist=[(2.9, 3.2, 0.3)])
     assert blacklisted.frontier is lower
@@ -67,17 +70,60 @@ def test_choose_frontier_prefers_the_near_one_and_honours_blacklist():
                            blacklist=[(2.9, 2.0, 0.3)]).frontier is upper
 
 
-def test_gain_weight_can_outweigh_distance():
+def test_a_frontier_onto_more_unknown_area_wins_over_a_nearer_one():
+    # A 1.2 m niche of unknown right next to the robot, and a frontier onto the big unknown half further away.
     grid = half_known_room()
-    grid[1:10, 29] = 100  # the lower frontier shrinks to rows 10..14 (5 cells)
-    grid[26:39, 29] = 0
-    grid[26:39, 30] = 0  # ...and the upper one is pushed one column right
+    grid[10, 10] = 0
+    grid[1:39, 29] = 100
+    grid[28:35, 29] = 0  # a gap in the right wall onto the unknown half
+    grid[18:24, 12:19] = 100
+    grid[19:23, 13:18] = -1
+    grid[19:23, 12] = 0  # the niche opens towards the robot
     costmap = build_costmap(grid, RESOLUTION, (0.0, 0.0))
-    frontiers = find_frontiers(costmap, min_size=5)
-    small = next(f for f in frontiers if f.size == 5)
-    robot = (1.5, 1.2)
-    assert choose_frontier(frontiers, robot, costmap).frontier is small
-    assert choose_frontier(frontiers, robot, costmap, gain_weight=100.0).frontier is not small
+    frontiers = find_frontiers(costmap, min_size=2)
+    assert len(frontiers) == 2
+    robot = (0.7, 2.1)
+    choice = choose_frontier(frontiers, robot, costmap)
+    assert choice.frontier.centroid[0] > 2.5
+    niche = next(f for f in frontiers if f.centroid[0] < 2.0)
+    assert choose_frontier([niche], robot, costmap).gain_m2 < 0.2 * choice.gain_m2
+
+
+def test_visible_unknown_area_stops_at_walls_and_range():
+    grid = np.full((100, 100), -1, dtype=np.int8)  # 10 x 10 m, all unknown
+    costmap = build_costmap(grid, RESOLUTION, (0.0, 0.0))
+    disc = visible_unknown_area(costmap, (5.0, 5.0), 3.0)
+    assert disc == pytest.approx(math.pi * 9.0, rel=0.1)
+    grid[:, 60] = 100  # a wall 1 m to the right: the half beyond it is hidden
+    walled = visible_unknown_area(build_costmap(grid, RESOLUTION, (0.0, 0.0)), (5.0, 5.0), 3.0)
+    assert 0.55 * disc < walled < 0.75 * disc
+    # Off the grid counts as unknown: a point near the edge sees about as much as one in the middle.
+    assert visible_unknown_area(costmap, (0.5, 5.0), 3.0) == pytest.approx(disc, rel=0.15)
+
+
+def test_turning_back_costs():
+    # A corridor with a frontier at each end; the robot stands a little nearer the left one, facing right.
+    grid = np.full((20, 120), -1, dtype=np.int8)
+    grid[5:15, 10:110] = 0
+    grid[5, 10:110] = grid[14, 10:110] = 100
+    costmap = build_costmap(grid, RESOLUTION, (0.0, 0.0))
+    frontiers = find_frontiers(costmap, min_size=3)
+    assert len(frontiers) == 2
+    robot = (5.5, 1.0)
+    facing_right = choose_frontier(frontiers, robot, costmap, robot_yaw=0.0)
+    assert facing_right.frontier.centroid[0] > 6.0 and facing_right.turn < 0.3
+    facing_left = choose_frontier(frontiers, robot, costmap, robot_yaw=math.pi)
+    assert facing_left.frontier.centroid[0] < 6.0
+    # Without a turning cost the nearer one wins whatever the heading.
+    free_turns = FrontierScoring(turn_cost=0.0)
+    assert choose_frontier(frontiers, robot, costmap, scoring=free_turns, robot_yaw=0.0).frontier.centroid[0] < 6.0
+
+
+def test_bad_scoring_raises():
+    costmap = build_costmap(half_known_room(), RESOLUTION, (0.0, 0.0))
+    for bad in (FrontierScoring(gain_range=0.0), FrontierScoring(rays=3), FrontierScoring(turn_cost=-1.0)):
+        with pytest.raises(ValueError):
+            choose_frontier(find_frontiers(costmap), (1.0, 1.0), costmap, scoring=bad)
 
 
 def test_unreachable_frontier_is_skipped():
@@ -98,13 +144,14 @@ def test_choice_equals_exhaustive_search_over_all_frontiers():
     costmap = build_costmap(grid, RESOLUTION, (0.0, 0.0))
     frontiers = find_frontiers(costmap, min_size=5)
     robot = (1.0, 1.5)
-    for gain_weight in (0.5, 1.0, 3.0):
-        choice = choose_frontier(frontiers, robot, costmap, gain_weight=gain_weight)
+    for scoring in (FrontierScoring(travel_offset=0.5), FrontierScoring(), FrontierScoring(travel_offset=20.0)):
+        choice = choose_frontier(frontiers, robot, costmap, scoring=scoring)
         scores = []
         for f in frontiers:
-            alone = choose_frontier([f], robot, costmap)
+            alone = choose_frontier([f], robot, costmap, scoring=scoring)
             result = plan(costmap, robot, alone.target_xy) if alone else None
-            scores.append(gain_weight * f.length_m - result.length_m if result and result.ok else -np.inf)
+            gain = visible_unknown_area(costmap, alone.target_xy, scoring.gain_range) if alone else 0.0
+            scores.append(gain / (result.length_m + scoring.travel_offset) if result and result.ok else -np.inf)
         assert choice.frontier is frontiers[int(np.argmax(scores))]
 
 

@@ -60,8 +60,9 @@ class OcuCheck(unittest.TestCase):
 
     def on_odom(self, msg):
         with self.lock:
-            p = msg.pose.pose.position
-            self.odom.append((msg.header.stamp.to_sec(), abs(msg.twist.twist.linear.x), p.x, p.y))
+            p, q = msg.pose.pose.position, msg.pose.pose.orientation
+            yaw = math.atan2(2.0 * (q.w * q.z + q.x * q.y), 1.0 - 2.0 * (q.y * q.y + q.z * q.z))
+            self.odom.append((msg.header.stamp.to_sec(), abs(msg.twist.twist.linear.x), p.x, p.y, yaw))
             del self.odom[:-400]
 
     def wait(self, predicate, timeout, what):
@@ -158,6 +159,22 @@ class OcuCheck(unittest.TestCase):
         best = np.flatnonzero(ok)[np.argmax(score[ok])]
         return (round(float(px[best]), 2), round(float(py[best]), 2))
 
+    def free_run(self, sign):
+        """Metres of known free space, CLEARANCE wide, straight ahead (sign 1) or behind (-1) the robot."""
+        grid = self.latest["map"]
+        info = grid.info
+        free = grid.data.reshape(info.height, info.width) == 0
+        clearance = ndimage.distance_transform_edt(free) * info.resolution
+        _, _, x, y, yaw = self.robot()
+        run = 0.0
+        for step in np.arange(0.1, 2.0, 0.05):
+            col = int((x + sign * step * math.cos(yaw) - info.origin.position.x) / info.resolution)
+            row = int((y + sign * step * math.sin(yaw) - info.origin.position.y) / info.resolution)
+            if not (0 <= row < info.height and 0 <= col < info.width) or clearance[row, col] < CLEARANCE:
+                break
+            run = step
+        return run
+
     def drive_to_click(self, browser, target, label):
         known = self.latest_plan_id()
         self.assertTrue(browser.click_world(*target), "%s: the point %s is not in view" % (label, target))
@@ -232,14 +249,16 @@ class OcuCheck(unittest.TestCase):
             self.stop_and_check(browser, "go_here")
             self.shot(browser, "06_go_here_stopped")
 
+            # Where Stop left the robot, a wall may be right ahead: the arrow with room in front of it.
+            button = max(("forward", 1), ("back", -1), key=lambda b: self.free_run(b[1]))[0]
             known, (x0, y0) = self.latest_plan_id(), self.robot()[2:4]
-            browser.page.click("#btn-forward")
-            direct = self.wait(lambda: self.ended(known), 60, "no direct-control plan ended after the forward button")
+            browser.page.click("#btn-" + button)
+            direct = self.wait(lambda: self.ended(known), 60, "no direct-control plan ended after the %s button" % button)
             self.assertEqual(direct.status, Plan.SUCCEEDED, direct.reason)
             self.assertIn("move", [s.action for s in direct.steps])
             moved = math.hypot(self.robot()[2] - x0, self.robot()[3] - y0)
-            rospy.loginfo("ocu_check: the forward button moved the robot %.2f m (plan %d)", moved, direct.plan_id)
-            self.assertGreater(moved, 0.3, "the forward button did not move the robot")
+            rospy.loginfo("ocu_check: the %s button moved the robot %.2f m (plan %d)", button, moved, direct.plan_id)
+            self.assertGreater(moved, 0.3, "the %s button did not move the robot" % button)
             self.assertEqual(browser.console_errors, [], "the page logged errors")
 
     def test_push_to_talk(self):
