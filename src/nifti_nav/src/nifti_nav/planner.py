@@ -2,21 +2,17 @@
 
 The search is 8-connected with an octile heuristic; moving into a cell costs the step
 length times (1 + that cell's cost), so paths keep away from walls when it is cheap to.
-Diagonal steps may not cut the corner of a lethal cell. Per-direction step costs are
-precomputed with numpy so the Python loop only does heap and list work.
+Diagonal steps may not cut the corner of a lethal cell. The search itself is C++
+(nifti_nav/grid_astar.h, bound as nifti_nav._search): its work grows with the cells it
+expands, not with the size of the map.
 """
 
-import heapq
 import math
 from dataclasses import dataclass, field
 
 import numpy as np
 
-SQRT2 = math.sqrt(2.0)
-
-# (row offset, col offset, step length in cells)
-_DIRECTIONS = [(-1, 0, 1.0), (1, 0, 1.0), (0, -1, 1.0), (0, 1, 1.0),
-               (-1, -1, SQRT2), (-1, 1, SQRT2), (1, -1, SQRT2), (1, 1, SQRT2)]
+from nifti_nav import _search
 
 STATUSES = ("ok", "start_blocked", "goal_blocked", "no_path", "outside")
 
@@ -45,89 +41,17 @@ def path_length(path):
     return sum(math.hypot(b[0] - a[0], b[1] - a[1]) for a, b in zip(path, path[1:]))
 
 
-def _step_cost_tables(costmap):
-    """Per-direction flat lists of the cost of stepping out of each padded cell.
-
-    The grid is padded with a lethal border, so neighbour indices never leave the array.
-    Returns (padded width, [(flat offset, cost list)], entry-allowed flat list).
-    """
-    rows, cols = costmap.shape
-    enter = np.full((rows + 2, cols + 2), np.inf)
-    enter[1:-1, 1:-1] = 1.0 + costmap.cost  # inf on lethal cells
-    width = cols + 2
-    tables = []
-    for d_row, d_col, step in _DIRECTIONS:
-        target = np.full_like(enter, np.inf)
-        # target[r, c] = enter[r + d_row, c + d_col] for interior cells.
-        target[1:-1, 1:-1] = enter[1 + d_row:rows + 1 + d_row, 1 + d_col:cols + 1 + d_col]
-        step_cost = step * target
-        if d_row and d_col:
-            # No corner cutting: both orthogonal neighbours must be enterable.
-            side_a = np.full_like(enter, np.inf)
-            side_b = np.full_like(enter, np.inf)
-            side_a[1:-1, 1:-1] = enter[1 + d_row:rows + 1 + d_row, 1:cols + 1]
-            side_b[1:-1, 1:-1] = enter[1:rows + 1, 1 + d_col:cols + 1 + d_col]
-            step_cost[np.isinf(side_a) | np.isinf(side_b)] = np.inf
-        tables.append((d_row * width + d_col, step_cost.ravel().tolist()))
-    return width, tables
-
-
-def _octile_heuristic(shape, goal_row, goal_col):
-    """Flat list (padded layout) of the octile distance in cells to the goal."""
-    rows, cols = shape
-    row_idx, col_idx = np.mgrid[-1:rows + 1, -1:cols + 1]
-    d_row = np.abs(row_idx - goal_row)
-    d_col = np.abs(col_idx - goal_col)
-    heuristic = np.maximum(d_row, d_col) + (SQRT2 - 1.0) * np.minimum(d_row, d_col)
-    return heuristic.ravel().tolist()
+def _entry_costs(costmap):
+    """float32 (rows, cols) cost of entering each cell: 1 + cost, inf on lethal cells. Kept on the costmap
+    for its next search (the frontier choice plans many times on one costmap)."""
+    if getattr(costmap, "_entry_costs", None) is None:
+        costmap._entry_costs = np.ascontiguousarray(1.0 + costmap.cost, dtype=np.float32)
+    return costmap._entry_costs
 
 
 def _astar(costmap, start_cell, goal_cell):
     """List of (row, col) cells from start to goal, or None when unreachable."""
-    # The tables depend on the costmap only: kept on it for the next search (frontier choice plans many times).
-    if getattr(costmap, "_step_tables", None) is None:
-        costmap._step_tables = _step_cost_tables(costmap)
-    width, tables = costmap._step_tables
-    heuristic = _octile_heuristic(costmap.shape, *goal_cell)
-    start = (start_cell[0] + 1) * width + start_cell[1] + 1
-    goal = (goal_cell[0] + 1) * width + goal_cell[1] + 1
-
-    best_cost = {start: 0.0}
-    parent = {start: -1}
-    closed = set()
-    # Ties on f are broken towards smaller h (deeper nodes) to avoid flooding open areas.
-    heap = [(heuristic[start], heuristic[start], start)]
-    inf = math.inf
-    while heap:
-        _, _, node = heapq.heappop(heap)
-        if node == goal:
-            break
-        if node in closed:
-            continue
-        closed.add(node)
-        node_cost = best_cost[node]
-        for offset, costs in tables:
-            step_cost = costs[node]
-            if step_cost == inf:
-                continue
-            neighbour = node + offset
-            new_cost = node_cost + step_cost
-            if new_cost < best_cost.get(neighbour, inf):
-                best_cost[neighbour] = new_cost
-                parent[neighbour] = node
-                h = heuristic[neighbour]
-                heapq.heappush(heap, (new_cost + h, h, neighbour))
-    else:
-        return None
-
-    cells = []
-    node = goal
-    while node != -1:
-        row, col = divmod(node, width)
-        cells.append((row - 1, col - 1))
-        node = parent[node]
-    cells.reverse()
-    return cells
+    return _search.astar(_entry_costs(costmap), tuple(map(int, start_cell)), tuple(map(int, goal_cell)))
 
 
 def _nearest_non_lethal_cell(costmap, row, col, max_distance_m):
