@@ -14,8 +14,11 @@ and at which bearing each happened is kept in the .npz). realtime_factor_<world>
 of the exploration) and stalled_s_<world> (simulated seconds in stretches of 60 s or more in which the known
 free area grew by less than 1 m^2). With --plots, a PNG per world: explored area over time and the final map
 with the driven path and the collisions. --load N keeps N busy processes running for the whole bench (started
-and stopped by it). A world is a shipped name or a path to a world.yaml; every output (runs, launch logs)
-goes under --workdir, named after the world's label (the name, or the folder of a world.yaml).
+and stopped by it). A world is a shipped name, a generated one (make_worlds.py GENERATED: large_yard, 100 x 100 m, written
+under --workdir) or a path to a world.yaml; every output (runs, launch logs) goes under --workdir, named after
+the world's label (the name, or the folder of a world.yaml). Also per world: mean_speed_mps_<world> (path over
+simulated exploration time) and nav's map computations at the end of the run from /diagnostics, ms per update:
+costmap_, frontiers_, frontier_choice_, plan_ + mean_ms/max_ms/last_ms/count, and map_cells.
 """
 import argparse
 import json
@@ -31,6 +34,7 @@ import numpy as np
 from scipy import ndimage
 
 ROOT = Path(__file__).resolve().parents[2]
+MAKE_WORLDS = ROOT / "src" / "nifti_sim" / "scripts" / "make_worlds.py"
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from private_master import free_port, start_launch, stop_launch  # noqa: E402
 
@@ -59,6 +63,7 @@ def worker(world_name, rate, budget, out_path):
     """Runs in a child process whose ROS_MASTER_URI points at the world's own master."""
     import actionlib
     import rospy
+    from diagnostic_msgs.msg import DiagnosticArray
     from nav_msgs.msg import OccupancyGrid, Odometry
 
     from nifti_msgs.msg import Collision, ExploreAction, ExploreGoal
@@ -77,6 +82,15 @@ def worker(world_name, rate, budget, out_path):
         rospy.logwarn("explore_bench: collision with %s at bearing %.2f rad", m.obstacle, m.bearing)
 
     rospy.Subscriber("/collision", Collision, on_collision)
+    timings = {}  # nav's latest "map computations" diagnostics: durations of costmap, frontiers, choice, plan
+
+    def on_diagnostics(m):
+        for status in m.status:
+            if status.name == "nav: map computations":
+                timings.clear()
+                timings.update({kv.key: float(kv.value) for kv in status.values})
+
+    rospy.Subscriber("/diagnostics", DiagnosticArray, on_diagnostics)
     client = actionlib.SimpleActionClient("/nav/explore", ExploreAction)
     client.wait_for_server(rospy.Duration(60))
     rospy.wait_for_message("/map", OccupancyGrid, timeout=60)
@@ -101,7 +115,8 @@ def worker(world_name, rate, budget, out_path):
              resolution=grid.info.resolution, origin=(grid.info.origin.position.x, grid.info.origin.position.y),
              collisions=collisions[0], contacts=np.asarray([c[:4] for c in contacts], dtype=float).reshape(-1, 4),
              contact_obstacles=np.asarray([c[4] for c in contacts]), outcome=result.outcome if result else -1,
-             reason=result.reason if result else "no result", sim_s=sim_s, wall_s=wall_s)
+             reason=result.reason if result else "no result", sim_s=sim_s, wall_s=wall_s,
+             timing_keys=np.asarray(sorted(timings)), timing_values=np.asarray([timings[k] for k in sorted(timings)]))
 
 
 def world_label(world):
@@ -145,6 +160,10 @@ def figures_of(world_name, run, reachable):
         "reachable_m2": reachable,
         "realtime_factor": float(run["sim_s"] / run["wall_s"]) if float(run["wall_s"]) > 0 else 0.0,
         "stalled_s": stalled_seconds(samples, float(run["sim_s"])),
+        "mean_speed_mps": float(np.hypot(steps[:, 0], steps[:, 1]).sum() / float(run["sim_s"]))
+        if float(run["sim_s"]) > 0 else 0.0,
+        # nav's map-sized computations at the end of the run, ms per update: costmap_mean_ms, plan_max_ms, ...
+        **{str(k): float(v) for k, v in zip(run.get("timing_keys", ()), run.get("timing_values", ()))},
     }
 
 
@@ -231,18 +250,34 @@ def main():
         Path(args.json).write_text(json.dumps(figures, indent=2, sort_keys=True) + "\n")
 
 
+def generated_world(name, workdir):
+    """The world.yaml of a generated world (make_worlds.py GENERATED, e.g. large_yard), written under workdir;
+    None for any other name."""
+    sys.path.insert(0, str(MAKE_WORLDS.parent))
+    import make_worlds
+    if name not in make_worlds.GENERATED:
+        return None
+    make_worlds.write_world(workdir / "worlds", name, make_worlds.GENERATED[name])
+    return str(workdir / "worlds" / name / "world.yaml")
+
+
 def bench_world(name, args, workdir):
     """One world's run and its flat keys (suffixed with the world's label)."""
+    name = generated_world(name, workdir) or name
     label = world_label(name)
     reachable = reachable_free_area(name)
     run = run_world(name, args.rate, args.budget, workdir)
     world_figures = figures_of(name, run, reachable)
-    print("%-16s coverage %.3f of %.0f m^2, 95%% at %s, path %.1f m, collisions %d, stalled %.0f s, %.2fx real "
-          "time (explore: %s)" % (
+    print("%-16s coverage %.3f of %.0f m^2, 95%% at %s, path %.1f m (%.2f m/s), collisions %d, stalled %.0f s, "
+          "%.2fx real time (explore: %s)" % (
               label, world_figures["coverage_fraction"], reachable,
               "%.0f s" % world_figures["time_to_95_s"] if world_figures["time_to_95_s"] >= 0 else "never",
-              world_figures["path_length_m"], world_figures["collisions"], world_figures["stalled_s"],
-              world_figures["realtime_factor"], run["reason"]), flush=True)
+              world_figures["path_length_m"], world_figures["mean_speed_mps"], world_figures["collisions"],
+              world_figures["stalled_s"], world_figures["realtime_factor"], run["reason"]), flush=True)
+    timed = {k: v for k, v in world_figures.items() if k.endswith("_ms") or k == "map_cells"}
+    if timed:
+        print("%-16s nav per update: %s" % (label, ", ".join("%s %.1f" % kv for kv in sorted(timed.items()))),
+              flush=True)
     if args.plots:
         Path(args.plots).mkdir(parents=True, exist_ok=True)
         plot(label, run, reachable, Path(args.plots) / ("explore_%s.png" % label))

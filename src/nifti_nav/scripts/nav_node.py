@@ -9,7 +9,9 @@ tf map -> base_link.
 ~goal (geometry_msgs/PoseStamped, e.g. rviz's 2D Nav Goal on /nav/goal) starts a GotoPose to it.
 ~halt (std_msgs/Empty, e.g. the OCU's Stop on /nav/halt): an emergency stop that bypasses the planner: a zero
 command at once and only zero commands until the next goal starts (the running goal ends when cancelled).
-Out: cmd_vel (geometry_msgs/Twist), ~path (nav_msgs/Path), ~frontiers (visualization_msgs/MarkerArray).
+Out: cmd_vel (geometry_msgs/Twist), ~path (nav_msgs/Path), ~frontiers (visualization_msgs/MarkerArray),
+diagnostics (diagnostic_msgs/DiagnosticArray every 5 s: "nav: map computations", count, mean, max and last ms of
+costmap updates, frontier detection, frontier choice and planning, and map_cells).
 Parameters (defaults): ~robot_radius 0.42 m (planning: footprint + margin), ~footprint_radius 0.40 m (the
 laser check of the arc ahead: the simulated robot's 0.35 m plus 5 cm for its unseen sides),
 ~inflation_radius 1.0 m, ~unknown_traversable false, ~control_rate 10 Hz, ~max_linear 0.5 m/s,
@@ -49,8 +51,10 @@ import actionlib
 import numpy as np
 import rospy
 import tf2_ros
+from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 from geometry_msgs.msg import Point, PoseStamped, Twist
 from nav_msgs.msg import OccupancyGrid, Path
+from rospy.numpy_msg import numpy_msg
 from sensor_msgs.msg import LaserScan
 from std_msgs.msg import ColorRGBA, Empty
 from visualization_msgs.msg import Marker, MarkerArray
@@ -59,9 +63,10 @@ from nifti_msgs.msg import (Collision, ExploreAction, ExploreFeedback, ExploreRe
                             GotoNodeResult, GotoPoseAction, GotoPoseFeedback, GotoPoseGoal,
                             GotoPoseResult, MoveAction,
                             MoveFeedback, MoveGoal, MoveResult, SyncAck, TopologicalGraph)
-from nifti_nav.costmap import CostmapParams, build_costmap
+from nifti_nav.costmap import CostmapParams, build_costmap, clear_footprint_cells, update_costmap
 from nifti_nav.follower import PurePursuit, clear_alternative, points_blocked, scan_points
 from nifti_nav.freshness import CycleLag, stale_input
+from nifti_nav.timing import Timings
 from nifti_nav.frontiers import (FrontierScoring, choose_frontier, find_frontiers, frontier_open_fraction,
                                  frontier_points)
 from nifti_nav.planner import nearest_free_point, plan
@@ -142,12 +147,17 @@ class NavNode:
         self.last_collision = None
         self.sensor_mounts = {}
         self.costmap = self.costmap_map = self.costmap_pose = None
+        self.last_costmap = None  # the base of the next incremental update, also after self.costmap is dropped
+        self.timings = Timings()
         self.tf_buffer = tf2_ros.Buffer()
         tf2_ros.TransformListener(self.tf_buffer)
         self.cmd_pub = rospy.Publisher("cmd_vel", Twist, queue_size=1)
         self.path_pub = rospy.Publisher("~path", Path, queue_size=1, latch=True)
         self.frontier_pub = rospy.Publisher("~frontiers", MarkerArray, queue_size=1, latch=True)
-        rospy.Subscriber("map", OccupancyGrid, self.on_map, queue_size=1, buff_size=1 << 24)
+        self.diagnostics_pub = rospy.Publisher("diagnostics", DiagnosticArray, queue_size=1)
+        rospy.Timer(rospy.Duration(5.0), self.publish_timings)
+        # numpy_msg: the cells arrive as an int8 array (a tuple of millions of ints would cost more than a costmap)
+        rospy.Subscriber("map", numpy_msg(OccupancyGrid), self.on_map, queue_size=1, buff_size=1 << 24)
         rospy.Subscriber("scan", LaserScan, self.on_scan, queue_size=1)
         # Regions from the segmentation; approach nodes of objects only in the planner's graph.
         rospy.Subscriber("topological_graph", TopologicalGraph, self.on_graph, callback_args="regions", queue_size=1)
@@ -238,25 +248,28 @@ class NavNode:
         while self.obstacles and self.obstacles[0][0] < now:
             self.obstacles.popleft()
         if self.costmap is None or self.costmap_map is not msg or moved or expired:
+            started = time.monotonic()
             info = msg.info
             grid = np.asarray(msg.data, dtype=np.int8).reshape(info.height, info.width)
             origin = (info.origin.position.x, info.origin.position.y)
             if pose is not None or self.obstacles:
                 grid = grid.copy()
             if pose is not None:
-                rows, cols = np.ogrid[0:info.height, 0:info.width]
-                cx = origin[0] + (cols + 0.5) * info.resolution - pose[0]
-                cy = origin[1] + (rows + 0.5) * info.resolution - pose[1]
-                footprint = (cx * cx + cy * cy <= self.footprint_clearing ** 2) & (grid < 0)
-                grid[footprint] = 0
+                clear_footprint_cells(grid, origin, info.resolution, pose[:2], self.footprint_clearing)
             for _, points in self.obstacles:
                 cols = np.floor((points[:, 0] - origin[0]) / info.resolution).astype(int)
                 rows = np.floor((points[:, 1] - origin[1]) / info.resolution).astype(int)
                 inside = (rows >= 0) & (rows < info.height) & (cols >= 0) & (cols < info.width)
                 grid[rows[inside], cols[inside]] = 100
             try:
-                self.costmap = build_costmap(grid, info.resolution, origin, self.costmap_params)
+                previous = self.costmap if self.costmap is not None else self.last_costmap
+                if previous is not None and previous.resolution == info.resolution:
+                    self.costmap, _ = update_costmap(previous, grid, origin)
+                else:
+                    self.costmap = build_costmap(grid, info.resolution, origin, self.costmap_params)
                 self.costmap_map, self.costmap_pose = msg, pose
+                self.last_costmap = self.costmap
+                self.timings.add("costmap", time.monotonic() - started)
             except ValueError as e:
                 rospy.logwarn_throttle(5.0, "nav: map rejected: %s", e)
         return self.costmap
@@ -502,10 +515,10 @@ class NavNode:
                         return REACHED, reason
                 result = None
                 if path is None:
-                    result = plan(costmap, pose[:2], goal_xy, smooth=True)  # standing still: plan here
+                    result = self.plan(costmap, pose[:2], goal_xy, True)  # standing still: plan here
                     planned_at = now
                 elif replanning is None and (now - planned_at).to_sec() >= self.replan_period:
-                    replanning = self.planner_pool.submit(plan, costmap, pose[:2], goal_xy, True)
+                    replanning = self.planner_pool.submit(self.plan, costmap, pose[:2], goal_xy, True)
                     planned_at = now
                 elif replanning is not None and replanning.done():
                     result, replanning = replanning.result(), None
@@ -736,8 +749,8 @@ class NavNode:
             result.outcome, result.reason = outcome, reason
             result.explored_area = explored_area(costmap) if costmap else 0.0
             result.path_length = path_length[0]
-            rospy.loginfo("nav: explore: %s (%.0f m^2, %.1f m driven)", reason, result.explored_area,
-                          result.path_length)
+            rospy.loginfo("nav: explore: %s (%.0f m^2, %.1f m driven); timings: %s", reason, result.explored_area,
+                          result.path_length, self.timings)
             {ExploreResult.PREEMPTED: server.set_preempted, ExploreResult.FAILED: server.set_aborted}.get(
                 outcome, server.set_succeeded)(result, reason)
 
@@ -753,12 +766,16 @@ class NavNode:
                 return finish(ExploreResult.BUDGET_REACHED, "time budget of %.0f s spent" % goal.time_budget)
             if goal.area_budget > 0 and explored_area(costmap) >= goal.area_budget:
                 return finish(ExploreResult.BUDGET_REACHED, "%.0f m^2 explored" % explored_area(costmap))
+            clock = time.monotonic()
             frontiers = find_frontiers(costmap, self.frontier_min_size, self.frontier_max_pocket)
+            self.timings.add("frontiers", time.monotonic() - clock)
             self.publish_frontiers(frontiers)
             now = rospy.Time.now().to_sec()
             blacklist = [entry for entry in blacklist if entry[3] > now]
+            clock = time.monotonic()
             choice = choose_frontier(frontiers, pose[:2], costmap, [entry[:3] for entry in blacklist],
                                      self.frontier_scoring, robot_yaw=pose[2])
+            self.timings.add("frontier_choice", time.monotonic() - clock)
             if choice is None and self.forget_obstacles():
                 continue  # what the laser marked may have closed the way: look again on the map alone
             if choice is None and any(math.isfinite(entry[3]) for entry in blacklist):
@@ -790,6 +807,27 @@ class NavNode:
                               reason if outcome != REACHED else "no new area")
                 blacklist.append((choice.frontier.centroid[0], choice.frontier.centroid[1], 1.0, retry))
         finish(ExploreResult.PREEMPTED, "shutting down")
+
+    def plan(self, costmap, start, goal, smooth):
+        """nifti_nav.planner.plan, timed."""
+        started = time.monotonic()
+        try:
+            return plan(costmap, start, goal, smooth=smooth)
+        finally:
+            self.timings.add("plan", time.monotonic() - started)
+
+    def publish_timings(self, _event):
+        """DiagnosticArray on diagnostics: the map-sized computations' durations and the map's size."""
+        costmap = self.last_costmap
+        status = DiagnosticStatus(level=DiagnosticStatus.OK, name="nav: map computations",
+                                  hardware_id=rospy.get_name(), message=str(self.timings))
+        status.values = [KeyValue(key, "%.3f" % value if isinstance(value, float) else str(value))
+                         for key, value in self.timings.flat()]
+        if costmap is not None:
+            status.values.append(KeyValue("map_cells", str(costmap.grid.size)))
+        out = DiagnosticArray(status=[status])
+        out.header.stamp = rospy.Time.now()
+        self.diagnostics_pub.publish(out)
 
     def publish_frontiers(self, frontiers):
         out = MarkerArray()

@@ -1,7 +1,9 @@
 #!/usr/bin/env python3
-"""Regenerates the shipped worlds (map.png + world.yaml) from the layouts below.
+"""Regenerates the shipped worlds (map.png + world.yaml) from the layouts below, or writes a generated one.
 
-    make_worlds.py [--out DIR]      (default: the package's worlds/ folder)
+    make_worlds.py [--out DIR]                  the shipped worlds (default: the package's worlds/ folder)
+    make_worlds.py --world large_yard --out DIR  one world by name, shipped or generated (GENERATED: too
+                                                 large to ship, made for benchmarks)
 """
 import argparse
 from pathlib import Path
@@ -106,7 +108,49 @@ def office_rescue():
     return p, (2.0, 15.0, 0.0), objects
 
 
+def large_yard():
+    """A 100 x 100 m container yard: a 100 m boulevard, rows of container stacks with 8 m lanes (one closed at
+    its east end), two warehouses with doors, an open lot and a long quay; cars and containers about."""
+    t = 0.3
+    p = Plan(100.0, 100.0)
+    p.border(t)
+    # South-west: four rows of container stacks (12 x 2.6 m) along x, 8 m lanes between them.
+    for y in (10.0, 20.6, 31.2, 41.8):
+        for x in (8.0, 24.0, 40.0):
+            p.box(x, y, x + 12.0, y + 2.6)
+    p.box(52.0, 20.6, 54.0, 31.2)  # closes the east end of the lane between the second and third rows
+    # North-west: a warehouse with two doors and a shelf row inside.
+    p.hwall(62.0, 6.0, 40.0, t, doors=[(15.0, 4.0)])
+    p.hwall(86.0, 6.0, 40.0, t)
+    p.vwall(6.0, 62.0, 86.0, t)
+    p.vwall(40.0, 62.0, 86.0, t, doors=[(74.0, 4.0)])
+    p.box(12.0, 72.0, 34.0, 73.0)
+    # North-east: a second warehouse, one door to the boulevard.
+    p.hwall(60.0, 58.0, 92.0, t, doors=[(75.0, 5.0)])
+    p.hwall(90.0, 58.0, 92.0, t)
+    p.vwall(58.0, 60.0, 90.0, t)
+    p.vwall(92.0, 60.0, 90.0, t)
+    p.vwall(75.0, 60.0, 82.0, t)  # a partition with the way round behind it
+    # South-east: an open lot with a few scattered stacks, and a quay wall with bollards along the east.
+    for x, y in ((66.0, 8.0), (80.0, 16.0), (68.0, 30.0), (84.0, 36.0)):
+        p.box(x, y, x + 6.0, y + 2.6)
+    for y in range(6, 46, 8):
+        p.box(95.0, y, 95.6, y + 0.6)
+    objects = [
+        ("car_1", "car", 30.0, 50.0, 0.0, "red"),
+        ("car_2", "car", 70.0, 52.0, 3.1, "blue"),
+        ("car_3", "car", 20.0, 16.0, 0.0, "white"),
+        ("car_4", "car", 74.0, 24.0, 1.2, "yellow"),
+        ("car_5", "car", 80.0, 70.0, 1.57, "black"),
+        ("container_1", "container", 25.0, 80.0, 0.0, "orange"),
+        ("container_2", "container", 64.0, 84.0, 1.57, "green"),
+        ("container_3", "container", 88.0, 26.0, 1.57, "blue"),
+    ]
+    return p, (4.0, 52.0, 0.0), objects
+
+
 WORLDS = {"tunnel_accident": tunnel_accident, "office_rescue": office_rescue}
+GENERATED = {"large_yard": large_yard}
 
 
 def write_world(out_dir, name, builder):
@@ -132,8 +176,10 @@ def write_world(out_dir, name, builder):
 def main():
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--out", type=Path, default=Path(__file__).resolve().parents[1] / "worlds")
+    parser.add_argument("--world", choices=sorted({**WORLDS, **GENERATED}), help="only this world")
     args = parser.parse_args()
-    for name, builder in WORLDS.items():
+    chosen = {args.world: {**WORLDS, **GENERATED}[args.world]} if args.world else WORLDS
+    for name, builder in chosen.items():
         print("wrote", write_world(args.out, name, builder))
 
 

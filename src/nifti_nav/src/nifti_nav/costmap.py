@@ -6,9 +6,13 @@ and 0..100 is the occupancy probability in percent.
 
 Cells are classified as obstacles (occupied, or unknown / uncertain unless
 unknown_traversable), and every cell gets its clearance: the distance from its centre to
-the centre of the nearest obstacle cell. Cells with clearance <= robot_radius are lethal
-(the robot centre may not enter them); beyond that a traversal cost decays exponentially
-with clearance and vanishes past inflation_radius.
+the centre of the nearest obstacle cell, up to clearance_limit(). Cells with clearance <=
+robot_radius are lethal (the robot centre may not enter them); beyond that a traversal cost
+decays exponentially with clearance and vanishes past inflation_radius.
+
+update_costmap() brings a costmap to a new grid of the same geometry by recomputing only
+around the cells that changed (the robot's footprint, a map update near the robot): its
+work grows with the change, not with the map.
 """
 
 import math
@@ -74,8 +78,8 @@ class Costmap:
         unknown: unknown cells (value -1).
         obstacle: cells the robot must not overlap (occupied, plus unknown/uncertain cells
             unless unknown_traversable).
-        clearance: distance [m] from each cell centre to the nearest obstacle cell centre
-            (inf when the map has no obstacle).
+        clearance: distance [m] from each cell centre to the nearest obstacle cell centre, at
+            most clearance_limit(params, resolution) (nothing farther matters).
         lethal: cells the robot centre may not enter (clearance <= robot_radius).
         cost: traversal cost per cell, in [0, 1] for non-lethal cells and inf for lethal ones.
     """
@@ -154,6 +158,39 @@ def _validate_geometry(resolution, origin):
     return float(resolution), origin_xy
 
 
+def clearance_limit(params, resolution):
+    """Clearance [m] past which a cell's cost is zero and its value is not needed: inflation radius plus
+    two cells."""
+    return max(params.inflation_radius, params.robot_radius) + 2.0 * resolution
+
+
+def _classify(grid, params):
+    """(free, unknown, obstacle) masks of a grid (or of a window of one)."""
+    free = (grid >= 0) & (grid < params.free_threshold)
+    unknown = grid == UNKNOWN
+    # Uncertain cells (between the thresholds) are handled like unknown ones.
+    obstacle = (grid >= params.occupied_threshold) if params.unknown_traversable else ~free
+    return free, unknown, obstacle
+
+
+def _clearance(obstacle, resolution, limit):
+    """Distance [m] to the nearest obstacle cell, capped at limit."""
+    if not obstacle.any():
+        return np.full(obstacle.shape, limit)
+    # EDT measures the distance to the nearest zero, i.e. to the nearest obstacle cell.
+    return np.minimum(distance_transform_edt(~obstacle) * resolution, limit)
+
+
+def _costs(clearance, params):
+    """(lethal, cost) from clearance."""
+    # A small tolerance keeps e.g. 7 * 0.05 m from counting as more than 0.35 m.
+    lethal = clearance <= params.robot_radius + 1e-9
+    cost = np.exp(-params.cost_scaling * np.where(lethal, 0.0, clearance - params.robot_radius))
+    cost[clearance > params.inflation_radius + 1e-9] = 0.0
+    cost[lethal] = np.inf
+    return lethal, cost
+
+
 def build_costmap(grid, resolution, origin=(0.0, 0.0), params=None):
     """Builds a Costmap from an int8 occupancy grid.
 
@@ -172,24 +209,72 @@ def build_costmap(grid, resolution, origin=(0.0, 0.0), params=None):
     resolution, origin_xy = _validate_geometry(resolution, origin)
 
     grid = grid.copy()
-    free = (grid >= 0) & (grid < params.free_threshold)
-    unknown = grid == UNKNOWN
-    occupied = grid >= params.occupied_threshold
-    # Uncertain cells (between the thresholds) are handled like unknown ones.
-    obstacle = occupied if params.unknown_traversable else ~free
-
-    if obstacle.any():
-        # EDT measures the distance to the nearest zero, i.e. to the nearest obstacle cell.
-        clearance = distance_transform_edt(~obstacle) * resolution
-    else:
-        clearance = np.full(grid.shape, np.inf)
-
-    # A small tolerance keeps e.g. 7 * 0.05 m from counting as more than 0.35 m.
-    lethal = clearance <= params.robot_radius + 1e-9
-    beyond_robot = clearance - params.robot_radius
-    cost = np.exp(-params.cost_scaling * np.where(lethal, 0.0, beyond_robot))
-    cost[clearance > params.inflation_radius + 1e-9] = 0.0
-    cost[lethal] = np.inf
+    free, unknown, obstacle = _classify(grid, params)
+    clearance = _clearance(obstacle, resolution, clearance_limit(params, resolution))
+    lethal, cost = _costs(clearance, params)
     return Costmap(grid=grid, resolution=resolution, origin=origin_xy, params=params,
                    free=free, unknown=unknown, obstacle=obstacle, clearance=clearance,
                    lethal=lethal, cost=cost)
+
+
+def clear_footprint_cells(grid, origin, resolution, xy, radius):
+    """Sets the unknown cells of `grid` (in place) whose centres lie within radius of world point xy to free
+    (0): the robot stands there, and a forward-looking laser never sees them. Touches only the window
+    around xy."""
+    reach = int(math.ceil(radius / resolution)) + 1
+    row = int(math.floor((xy[1] - origin[1]) / resolution))
+    col = int(math.floor((xy[0] - origin[0]) / resolution))
+    r0, r1 = max(0, row - reach), min(grid.shape[0], row + reach + 1)
+    c0, c1 = max(0, col - reach), min(grid.shape[1], col + reach + 1)
+    if r0 >= r1 or c0 >= c1:
+        return
+    rows, cols = np.ogrid[r0:r1, c0:c1]
+    dx = origin[0] + (cols + 0.5) * resolution - xy[0]
+    dy = origin[1] + (rows + 0.5) * resolution - xy[1]
+    window = grid[r0:r1, c0:c1]
+    window[(dx * dx + dy * dy <= radius * radius) & (window < 0)] = 0
+
+
+def changed_box(before, after):
+    """(row0, row1, col0, col1), half-open, bounding the cells where two grids of one shape differ, or None."""
+    rows = np.flatnonzero((before != after).any(axis=1))
+    if len(rows) == 0:
+        return None
+    cols = np.flatnonzero((before[rows[0]:rows[-1] + 1] != after[rows[0]:rows[-1] + 1]).any(axis=0))
+    return int(rows[0]), int(rows[-1]) + 1, int(cols[0]), int(cols[-1]) + 1
+
+
+def update_costmap(previous, grid, origin=None):
+    """The costmap of `grid`, computed from `previous` where only the cells that changed and those within
+    clearance_limit of them are recomputed. A grid of another shape, origin or resolution is built afresh
+    (build_costmap). `previous` is left as it is (a planner may still hold it). Returns (costmap, box): the
+    changed (row0, row1, col0, col1) box, or None when nothing changed or the whole map was rebuilt."""
+    origin = previous.origin if origin is None else tuple(float(v) for v in origin)
+    if (not isinstance(grid, np.ndarray) or grid.shape != previous.shape or grid.dtype != np.int8
+            or origin != previous.origin):
+        return build_costmap(grid, previous.resolution, origin, previous.params), None
+    box = changed_box(previous.grid, grid)
+    if box is None:
+        return previous, None
+    rows, cols = grid.shape
+    row0, row1, col0, col1 = box
+    _validate_grid(grid[row0:row1, col0:col1])
+    params, resolution = previous.params, previous.resolution
+    reach = int(math.ceil(clearance_limit(params, resolution) / resolution)) + 1
+    # Cells within reach of a change may get another clearance; their nearest obstacle within the limit lies
+    # within reach of them: the window is the change grown by twice the reach.
+    inner = (max(0, row0 - reach), min(rows, row1 + reach), max(0, col0 - reach), min(cols, col1 + reach))
+    outer = (max(0, row0 - 2 * reach), min(rows, row1 + 2 * reach),
+             max(0, col0 - 2 * reach), min(cols, col1 + 2 * reach))
+    fields = {name: getattr(previous, name).copy()
+              for name in ("free", "unknown", "obstacle", "clearance", "lethal", "cost")}
+    fields["grid"] = grid.copy()
+    window = (slice(outer[0], outer[1]), slice(outer[2], outer[3]))
+    free, unknown, obstacle = _classify(fields["grid"][window], params)
+    fields["free"][window], fields["unknown"][window], fields["obstacle"][window] = free, unknown, obstacle
+    clearance = _clearance(obstacle, resolution, clearance_limit(params, resolution))
+    keep = (slice(inner[0] - outer[0], inner[1] - outer[0]), slice(inner[2] - outer[2], inner[3] - outer[2]))
+    target = (slice(inner[0], inner[1]), slice(inner[2], inner[3]))
+    fields["clearance"][target] = clearance[keep]
+    fields["lethal"][target], fields["cost"][target] = _costs(clearance[keep], params)
+    return Costmap(resolution=resolution, origin=previous.origin, params=params, **fields), box

@@ -3,7 +3,8 @@ import math
 import numpy as np
 import pytest
 
-from nifti_nav.costmap import CostmapParams, build_costmap
+from nifti_nav.costmap import (CostmapParams, build_costmap, changed_box, clear_footprint_cells, clearance_limit,
+                               update_costmap)
 
 
 def test_inflation_radius_around_single_obstacle(free_grid):
@@ -77,3 +78,73 @@ def test_points_to_cells_matches_world_to_cell_and_flags_outside_points():
     rows, cols, inside = costmap.points_to_cells(points)
     assert [(int(r), int(c)) for r, c in zip(rows, cols)] == [costmap.world_to_cell(*p) for p in points]
     assert inside.tolist() == [True, True, False, False]
+
+
+FIELDS = ("grid", "free", "unknown", "obstacle", "clearance", "lethal", "cost")
+
+
+def random_rooms(rng, rows=160, cols=200):
+    grid = np.full((rows, cols), -1, dtype=np.int8)
+    grid[10:150, 10:190] = 0
+    for _ in range(25):
+        r, c = rng.integers(0, rows - 10), rng.integers(0, cols - 10)
+        grid[r:r + rng.integers(1, 10), c:c + rng.integers(1, 10)] = rng.choice([100, -1, 70])
+    return grid
+
+
+def test_update_equals_a_fresh_build_after_local_changes():
+    rng = np.random.default_rng(4)
+    params = CostmapParams(robot_radius=0.42, inflation_radius=1.0)
+    grid = random_rooms(rng)
+    costmap = build_costmap(grid, 0.07, (-3.0, 2.0), params)
+    for step in range(12):
+        grid = grid.copy()
+        r, c = rng.integers(0, 150), rng.integers(0, 190)
+        # the footprint cleared, a wall seen, a patch forgotten
+        grid[r:r + rng.integers(1, 12), c:c + rng.integers(1, 12)] = rng.choice([0, 100, -1])
+        updated, box = update_costmap(costmap, grid)
+        fresh = build_costmap(grid, 0.07, (-3.0, 2.0), params)
+        for name in FIELDS:
+            assert np.array_equal(getattr(updated, name), getattr(fresh, name)), (step, name)
+        assert box is None or (box[1] - box[0]) * (box[3] - box[2]) <= 144
+        costmap = updated
+
+
+def test_update_leaves_the_previous_costmap_and_rebuilds_on_new_geometry(free_grid):
+    grid = free_grid(50, 60)
+    grid[20, 20] = 100
+    before = build_costmap(grid, 0.1)
+    moved = grid.copy()
+    moved[20, 20], moved[30, 40] = 0, 100
+    after, box = update_costmap(before, moved)
+    assert box == (20, 31, 20, 41)
+    assert before.lethal[20, 20] and not after.lethal[20, 20] and after.lethal[30, 40]
+    same, box = update_costmap(after, moved.copy())
+    assert same is after and box is None
+    grown, box = update_costmap(after, free_grid(60, 60))
+    assert box is None and grown.shape == (60, 60) and not grown.lethal.any()
+    shifted, box = update_costmap(after, moved, origin=(1.0, 0.0))
+    assert box is None and shifted.origin == (1.0, 0.0)
+    assert changed_box(grid, grid) is None
+
+
+def test_clearance_stops_at_its_limit(free_grid):
+    grid = free_grid(100, 100)
+    grid[0, 0] = 100
+    params = CostmapParams(robot_radius=0.35, inflation_radius=1.0)
+    costmap = build_costmap(grid, 0.05, (0.0, 0.0), params)
+    limit = clearance_limit(params, 0.05)
+    assert costmap.clearance.max() == pytest.approx(limit)
+    assert costmap.clearance[0, 10] == pytest.approx(0.5)
+    assert build_costmap(free_grid(10, 10), 0.05, (0.0, 0.0), params).clearance.max() == pytest.approx(limit)
+
+
+def test_footprint_clearing_frees_only_unknown_cells_in_the_disc():
+    grid = np.full((40, 40), -1, dtype=np.int8)
+    grid[20, 22] = 100
+    clear_footprint_cells(grid, (-1.0, -1.0), 0.05, (0.0, 0.0), 0.2)  # the cell (20, 20) holds (0, 0)
+    rows, cols = np.nonzero(grid == 0)
+    centres = np.hypot(-1.0 + (cols + 0.5) * 0.05, -1.0 + (rows + 0.5) * 0.05)
+    assert len(rows) > 40 and centres.max() <= 0.2
+    assert grid[20, 22] == 100 and grid[20, 30] == -1
+    clear_footprint_cells(grid, (-1.0, -1.0), 0.05, (50.0, 50.0), 0.2)  # off the grid: nothing
