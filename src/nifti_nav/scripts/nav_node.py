@@ -18,9 +18,10 @@ laser check of the arc ahead: the simulated robot's 0.35 m plus 5 cm for its uns
 ~max_angular 1.0 rad/s, ~max_linear_accel 0.5 m/s^2, ~max_angular_accel 1.5 rad/s^2, ~lookahead 0.6 m,
 ~goal_tolerance 0.25 m, ~default_timeout 120 s, ~replan_period 2.0 s, ~blocked_horizon 1.0 s (capped at the
 path length left, but never shorter than the stopping distance plus ~control_latency 0.3 s of travel; a block
-within twice the goal tolerance of the goal ends the drive there), ~max_recoveries 2, ~frontier_min_size 5
-cells, ~frontier_timeout 90 s, ~node_goal_radius 2.0 m (GotoNode drives to the free point nearest the
-node's centroid within this),
+within twice the goal tolerance of the goal ends the drive there), ~max_recoveries 2, ~recovery_back_off
+0.3 m (a recovery first backs off this far when an obstacle is within 0.15 m of the footprint and the way back
+is clear), ~frontier_min_size 5 cells, ~frontier_timeout 90 s, ~node_goal_radius 2.0 m (GotoNode drives to the
+free point nearest the node's centroid within this),
 ~footprint_clearing_radius (robot_radius + 0.15 m: unknown cells this close to the robot count as free),
 ~scan_memory 1.5 m (laser points kept in the odom frame for the arc check, the sides the laser does not see,
 until the robot has travelled this far since, a radian of turning counting as 0.5 m: standing still forgets
@@ -64,7 +65,7 @@ from nifti_msgs.msg import (Collision, ExploreAction, ExploreFeedback, ExploreRe
                             GotoPoseResult, MoveAction,
                             MoveFeedback, MoveGoal, MoveResult, SyncAck, TopologicalGraph)
 from nifti_nav.costmap import CostmapParams, build_costmap, clear_footprint_cells, update_costmap
-from nifti_nav.follower import PurePursuit, clear_alternative, points_blocked, scan_points
+from nifti_nav.follower import PurePursuit, back_off_clear, clear_alternative, points_blocked, scan_points
 from nifti_nav.freshness import CycleLag, stale_input
 from nifti_nav.timing import Timings
 from nifti_nav.frontiers import (FrontierScoring, choose_frontier, find_frontiers, frontier_open_fraction,
@@ -118,6 +119,7 @@ class NavNode:
         self.frontier_seen_fraction = float(p("frontier_seen_fraction", 0.25))
         self.frontier_max_pocket = float(p("frontier_max_pocket_area", 16.0))
         self.frontier_time_per_m = float(p("frontier_time_per_m", 2.0))
+        self.recovery_back_off = float(p("recovery_back_off", 0.3))
         self.frontier_scoring = FrontierScoring(gain_range=float(p("frontier_gain_range", 10.0)),
                                                 turn_cost=float(p("frontier_turn_cost", 1.0)),
                                                 travel_offset=float(p("frontier_travel_offset", 2.0)))
@@ -569,8 +571,17 @@ class NavNode:
             self.stop()
 
     def recover(self, preempted):
-        """Stop and turn a quarter turn on the spot (safe for the round footprint; backing up is blind)."""
+        """Stop; when wedged (an obstacle within a hand's breadth of the footprint) back off ~recovery_back_off
+        metres if the laser points remembered from the way here leave the way back clear; then turn a quarter
+        turn on the spot (safe for the round footprint)."""
         self.stop()
+        with self.lock:
+            scan = self.scan
+        points = self.remembered_points(scan) if scan is not None else None
+        if self.recovery_back_off > 0 and points is not None and back_off_clear(
+                points, self.footprint_radius, self.recovery_back_off):
+            rospy.loginfo("nav: recovery: backing off %.2f m", self.recovery_back_off)
+            self.run_segments(plan_motion("back", self.recovery_back_off), preempted)
         self.run_segments(plan_motion("turn", math.pi / 2), preempted, check_scan=False)
 
     def run_segments(self, segments, preempted, progress=None, check_scan=True):

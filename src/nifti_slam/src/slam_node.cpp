@@ -56,12 +56,13 @@ class SlamNode {
     private_nh_.param("transform_tolerance", transform_tolerance_, 0.1);
     private_nh_.param("tf_timeout", tf_timeout_, 0.2);
     private_nh_.param("lag_warning", lag_warning_, 0.2);
+    private_nh_.param("sync_tf_wait", sync_tf_wait_, 0.5);
     // Synchronous simulation (nifti_sim rate 0): ack every scan once it is processed (or skipped).
     bool sync = false;
     ros::param::param<bool>("/sim_sync/enabled", sync, false);
     private_nh_.param("sync", sync, sync);
     if (sync) {
-      tf_timeout_ = 0.0;  // simulated time stands while a scan is processed: never wait on it
+      tf_timeout_ = 0.0;  // simulated time stands while a scan is processed: wait on the wall clock instead
       sync_pub_ = nh_.advertise<nifti_msgs::SyncAck>("/sim_sync/ack", 10, true);
       ackScan(ros::Time(0));
     }
@@ -106,6 +107,18 @@ class SlamNode {
     sync_pub_.publish(ack);
   }
 
+  // Synchronous mode: the odometry of a scan was published before it, but on another connection, and may
+  // arrive a moment later. The simulated clock stands until this scan is acked, so wait in wall time (up to
+  // ~sync_tf_wait); skipping the scan would make a run depend on which message came first.
+  void awaitOdometry(const ros::Time& stamp, const std::string& laser_frame) {
+    const ros::WallTime deadline = ros::WallTime::now() + ros::WallDuration(sync_tf_wait_);
+    while (!(tf_buffer_.canTransform(odom_frame_, base_frame_, stamp) &&
+             tf_buffer_.canTransform(base_frame_, laser_frame, stamp)) &&
+           ros::WallTime::now() < deadline && ros::ok()) {
+      ros::WallDuration(0.0005).sleep();
+    }
+  }
+
   // Acks the scan on every way out of onScan, processed or skipped.
   struct ScanAck {
     SlamNode* node;
@@ -121,6 +134,7 @@ class SlamNode {
       return;
     }
     geometry_msgs::TransformStamped odom, mount;
+    if (sync_pub_) awaitOdometry(msg->header.stamp, msg->header.frame_id);
     try {
       odom = tf_buffer_.lookupTransform(odom_frame_, base_frame_, msg->header.stamp, ros::Duration(tf_timeout_));
       mount = tf_buffer_.lookupTransform(base_frame_, msg->header.frame_id, msg->header.stamp, ros::Duration(tf_timeout_));
@@ -310,7 +324,7 @@ class SlamNode {
   std::string map_frame_, odom_frame_, base_frame_, laser_frame_;
   size_t beam_count_ = 0;
   size_t odometry_jumps_ = 0;
-  double map_update_interval_, transform_period_, transform_tolerance_, tf_timeout_, lag_warning_;
+  double map_update_interval_, transform_period_, transform_tolerance_, tf_timeout_, lag_warning_, sync_tf_wait_;
   ros::Time last_scan_stamp_, last_map_publish_;
   std::mutex transform_mutex_;  // guards map_to_odom_ and have_transform_ for the tf thread
   Pose2D map_to_odom_;

@@ -200,6 +200,15 @@ def points_blocked(points, v, w, robot_radius, horizon_s):
     return bool(hits.any())
 
 
+def back_off_clear(points, robot_radius, distance=0.3, near=0.15):
+    """Whether a recovery should first back off `distance` [m]: some point ((N, 2), base_link) lies within
+    `near` of the round footprint, and the straight way back is clear of all of them (points_blocked)."""
+    points = np.asarray(points, dtype=float).reshape(-1, 2)
+    if len(points) == 0 or not (np.hypot(points[:, 0], points[:, 1]) < robot_radius + near).any():
+        return False
+    return not points_blocked(points, -distance, 0.0, robot_radius, 1.0)
+
+
 def clear_alternative(points, v, w, robot_radius, horizon_s, max_angular, speed_scales=(1.0, 0.6),
                       turn_steps=(0.15, 0.3, 0.45, 0.6, 0.8)):
     """The command nearest (v, w) whose arc is clear of `points` ((N, 2), base_link), or None.

@@ -3,7 +3,7 @@ import math
 import numpy as np
 import pytest
 
-from nifti_nav.follower import PurePursuit, clear_alternative, points_blocked, scan_blocked
+from nifti_nav.follower import PurePursuit, back_off_clear, clear_alternative, points_blocked, scan_blocked
 
 EPS = 1e-9
 
@@ -159,3 +159,12 @@ def test_clear_alternative_keeps_the_look_ahead_distance_at_lower_speed():
     # Slower commands are checked over the same distance: an obstacle dead ahead stays blocking.
     points = np.array([[0.7, 0.0], [0.7, 0.3], [0.7, -0.3], [0.5, 0.5], [0.5, -0.5]])
     assert clear_alternative(points, 0.5, 0.0, 0.4, 1.0, max_angular=1.0, turn_steps=()) is None
+
+
+def test_back_off_only_when_wedged_and_the_way_back_is_clear():
+    corner = np.array([[0.45, 0.2], [0.5, -0.1]])  # an obstacle 0.1 m from a 0.4 m footprint, ahead
+    assert back_off_clear(corner, 0.4)
+    assert not back_off_clear(corner + [1.0, 0.0], 0.4)  # nothing near: just turn
+    behind = np.vstack([corner, [[-0.6, 0.0]]])  # ... and something 0.6 m behind: backing 0.3 m would touch it
+    assert not back_off_clear(behind, 0.4)
+    assert not back_off_clear(np.zeros((0, 2)), 0.4)
