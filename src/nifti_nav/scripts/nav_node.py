@@ -520,7 +520,10 @@ class NavNode:
                     result = self.plan(costmap, pose[:2], goal_xy, True)  # standing still: plan here
                     planned_at = now
                 elif replanning is None and (now - planned_at).to_sec() >= self.replan_period:
-                    replanning = self.planner_pool.submit(self.plan, costmap, pose[:2], goal_xy, True)
+                    if self.sync_pub is not None:  # synchronous: the clock waits for the plan, so a run repeats
+                        result = self.plan(costmap, pose[:2], goal_xy, True)
+                    else:
+                        replanning = self.planner_pool.submit(self.plan, costmap, pose[:2], goal_xy, True)
                     planned_at = now
                 elif replanning is not None and replanning.done():
                     result, replanning = replanning.result(), None
