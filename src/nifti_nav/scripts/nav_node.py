@@ -31,9 +31,11 @@ nothing),
 ~frontier_max_pocket_area 16 m^2 (explore: enclosed unknown pockets this small, inside objects or in their
 shadow, are no frontiers),
 ~frontier_time_per_m 2.0 s (explore: a frontier's timeout is frontier_timeout plus this per metre of path over
-max_linear), ~frontier_gain_range 10 m, ~frontier_turn_cost 1.0 m/rad, ~frontier_travel_offset 2.0 m (explore: a
-frontier scores the unknown area seen from it within the gain range per metre of path, turn and offset; see
-nifti_nav.frontiers.FrontierScoring), ~unreachable_retry 120 s (explore: a frontier without a path may be tried again after this),
+max_linear), ~frontier_gain_range 10 m, ~frontier_turn_cost 1.0 m/rad, ~frontier_travel_offset 2.0 m,
+~frontier_min_gain 1.0 m^2 (explore: a frontier scores the unknown area seen from it within the gain range per
+metre of path, turn and offset; one seeing less than the minimum gain is not visited; see
+nifti_nav.frontiers.FrontierScoring), ~unreachable_retry 120 s (explore: a frontier without a path may be
+tried again after this),
 ~max_input_age 0.5 s (a command that would move the robot is sent only while the latest scan and the pose
 from tf are younger than this; otherwise zero, with the reason in the log),
 ~sync (default: /sim_sync/enabled, set by sim.launch at rate 0): take part in the simulator's synchronous
@@ -122,7 +124,8 @@ class NavNode:
         self.recovery_back_off = float(p("recovery_back_off", 0.3))
         self.frontier_scoring = FrontierScoring(gain_range=float(p("frontier_gain_range", 10.0)),
                                                 turn_cost=float(p("frontier_turn_cost", 1.0)),
-                                                travel_offset=float(p("frontier_travel_offset", 2.0)))
+                                                travel_offset=float(p("frontier_travel_offset", 2.0)),
+                                                min_gain=float(p("frontier_min_gain", 1.0)))
         self.frontier_scoring.validate()
         self.unreachable_retry = float(p("unreachable_retry", 120.0))
         self.obstacle_memory = float(p("obstacle_memory", 15.0))
@@ -786,9 +789,9 @@ class NavNode:
             self.publish_frontiers(frontiers)
             now = rospy.Time.now().to_sec()
             blacklist = [entry for entry in blacklist if entry[3] > now]
-            clock = time.monotonic()
+            clock, skipped = time.monotonic(), {}
             choice = choose_frontier(frontiers, pose[:2], costmap, [entry[:3] for entry in blacklist],
-                                     self.frontier_scoring, robot_yaw=pose[2])
+                                     self.frontier_scoring, robot_yaw=pose[2], skipped=skipped)
             self.timings.add("frontier_choice", time.monotonic() - clock)
             if choice is None and self.forget_obstacles():
                 continue  # what the laser marked may have closed the way: look again on the map alone
@@ -796,7 +799,9 @@ class NavNode:
                 blacklist = [entry for entry in blacklist if not math.isfinite(entry[3])]  # retry them now
                 continue
             if choice is None:
-                return finish(ExploreResult.COMPLETE, "no reachable frontier left (%d blacklisted)" % len(blacklist))
+                left_out = "".join(", %d %s" % (n, why.replace("_", " ")) for why, n in sorted(skipped.items()))
+                return finish(ExploreResult.COMPLETE, "no reachable frontier left (%d frontiers%s; %d blacklisted)"
+                              % (len(frontiers), left_out, len(blacklist)))
             area_before = explored_area(costmap)
             seen = frontier_points(choice.frontier, costmap)
 

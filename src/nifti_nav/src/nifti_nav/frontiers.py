@@ -47,15 +47,18 @@ class FrontierScoring:
             metre, costs (turning back costs pi times this).
         travel_offset: metres added to every travel cost, so that a frontier next to the robot does not
             score without bound.
+        min_gain: m^2; a frontier from which less unknown area would be seen is not worth the drive (a
+            hole in a mapped wall, the unseen inside of a wall or an object).
     """
 
     gain_range: float = 10.0
     rays: int = 360
     turn_cost: float = 1.0
     travel_offset: float = 2.0
+    min_gain: float = 1.0
 
     def validate(self):
-        for name in ("gain_range", "turn_cost", "travel_offset"):
+        for name in ("gain_range", "turn_cost", "travel_offset", "min_gain"):
             value = getattr(self, name)
             if not (isinstance(value, (int, float)) and math.isfinite(value) and value >= 0):
                 raise ValueError(f"{name} must be a finite number >= 0, got {value!r}")
@@ -201,14 +204,17 @@ def _turn(path, robot_yaw, look=1.0):
 
 
 def choose_frontier(frontiers, robot_xy, costmap, blacklist=(), scoring=None,
-                    robot_yaw=None) -> Optional[FrontierChoice]:
+                    robot_yaw=None, skipped=None) -> Optional[FrontierChoice]:
     """Picks the frontier with the most unknown area seen per metre of travel (FrontierScoring).
 
     The robot drives to the non-lethal cell nearest to the centroid among those within
     robot_radius + 2 cells of the frontier; the gain is the unknown area visible from there.
     Frontiers whose centroid lies within a blacklist entry (x, y, radius) are skipped, as are
-    unreachable ones. Returns None when no frontier is left.
+    unreachable ones and those seeing less than min_gain. Returns None when no frontier is left.
+    skipped, a dict when given, counts the frontiers left out by reason: "blacklisted",
+    "unreachable" (no target, or none connected to the robot), "small_gain".
     """
+    skipped = {} if skipped is None else skipped
     scoring = scoring or FrontierScoring()
     scoring.validate()
     reach_m = costmap.params.robot_radius + 2.0 * costmap.resolution
@@ -216,11 +222,16 @@ def choose_frontier(frontiers, robot_xy, costmap, blacklist=(), scoring=None,
     candidates = []
     for frontier in frontiers:
         if _is_blacklisted(frontier.centroid, blacklist):
+            skipped["blacklisted"] = skipped.get("blacklisted", 0) + 1
             continue
         target = _frontier_target(frontier, costmap, reach_m)
         if target is None or (reachable is not None and not reachable[costmap.world_to_cell(*target)]):
+            skipped["unreachable"] = skipped.get("unreachable", 0) + 1
             continue
         gain = visible_unknown_area(costmap, target, scoring.gain_range, scoring.rays)
+        if gain < scoring.min_gain:
+            skipped["small_gain"] = skipped.get("small_gain", 0) + 1
+            continue
         # A path is never shorter than the straight line, nor a turn below 0: this bounds the score from above.
         bound = gain / (math.hypot(target[0] - robot_xy[0], target[1] - robot_xy[1]) + scoring.travel_offset)
         candidates.append((bound, gain, frontier, target))

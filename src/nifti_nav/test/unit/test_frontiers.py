@@ -82,11 +82,11 @@ def test_a_frontier_onto_more_unknown_area_wins_over_a_nearer_one():
     costmap = build_costmap(grid, RESOLUTION, (0.0, 0.0))
     frontiers = find_frontiers(costmap, min_size=2)
     assert len(frontiers) == 2
-    robot = (0.7, 2.1)
-    choice = choose_frontier(frontiers, robot, costmap)
+    robot, every_gain = (0.7, 2.1), FrontierScoring(min_gain=0.0)
+    choice = choose_frontier(frontiers, robot, costmap, scoring=every_gain)
     assert choice.frontier.centroid[0] > 2.5
     niche = next(f for f in frontiers if f.centroid[0] < 2.0)
-    assert choose_frontier([niche], robot, costmap).gain_m2 < 0.2 * choice.gain_m2
+    assert choose_frontier([niche], robot, costmap, scoring=every_gain).gain_m2 < 0.2 * choice.gain_m2
 
 
 def test_visible_unknown_area_stops_at_walls_and_range():
@@ -196,3 +196,22 @@ def test_small_enclosed_unknown_pocket_is_no_frontier():
     assert frontier_mask(costmap, max_pocket_area=0.2)[22, 9]  # larger than that: still a frontier
     # The open side towards the unknown part of the grid touches the edge: never a pocket.
     assert [f.size for f in find_frontiers(costmap, 5, max_pocket_area=100.0)] == [14, 13]
+
+
+def test_a_frontier_seeing_too_little_is_left_out_and_counted():
+    # A hole in a mapped wall: the free cell in front of it touches the unknown inside of the wall.
+    grid = np.full((40, 60), 0, dtype=np.int8)
+    grid[0, :] = grid[-1, :] = grid[:, 0] = grid[:, -1] = 100
+    grid[20:24, 10:50] = 100
+    grid[21:23, 11:49] = -1  # the wall's unseen inside
+    grid[20, 30:33] = 0  # a hole in its face
+    costmap = build_costmap(grid, RESOLUTION, (0.0, 0.0))
+    frontiers = find_frontiers(costmap, min_size=2)
+    assert len(frontiers) == 1
+    skipped = {}
+    assert choose_frontier(frontiers, (1.0, 1.0), costmap, skipped=skipped) is None
+    assert skipped == {"small_gain": 1}
+    assert choose_frontier(frontiers, (1.0, 1.0), costmap, scoring=FrontierScoring(min_gain=0.0)) is not None
+    skipped = {}
+    assert choose_frontier(frontiers, (1.0, 1.0), costmap, blacklist=[(3.1, 2.0, 1.0)], skipped=skipped) is None
+    assert skipped == {"blacklisted": 1}
