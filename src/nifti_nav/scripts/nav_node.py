@@ -69,11 +69,11 @@ from nifti_msgs.msg import (Collision, ExploreAction, ExploreFeedback, ExploreRe
 from nifti_nav.costmap import CostmapParams, build_costmap, clear_footprint_cells, update_costmap
 from nifti_nav.follower import PurePursuit, back_off_clear, clear_alternative, points_blocked, scan_points
 from nifti_nav.freshness import CycleLag, stale_input
-from nifti_nav.timing import Timings
 from nifti_nav.frontiers import (FrontierScoring, choose_frontier, find_frontiers, frontier_open_fraction,
                                  frontier_points)
 from nifti_nav.planner import nearest_free_point, plan
 from nifti_nav.primitives import motion_is_free, plan_motion
+from nifti_nav.timing import Timings
 
 # Outcome codes shared by GotoPose and GotoNode.
 REACHED, UNREACHABLE, BLOCKED, TIMEOUT, PREEMPTED = 0, 1, 2, 3, 4
@@ -748,7 +748,9 @@ class NavNode:
     def explore(self, goal, server, result):
         started = rospy.Time.now()
         # blacklist: (x, y, radius, until); unreachable: no-path failures per metre cell (the first is retried)
+        # visited: cells (world points) of frontiers reached without new area, never chosen again
         blacklist, unreachable, path_length, last = [], {}, [0.0], [self.robot_pose()]
+        visited = np.zeros((0, 2))
 
         def explored_area(costmap):
             return float(np.count_nonzero(costmap.free)) * costmap.resolution ** 2
@@ -791,7 +793,7 @@ class NavNode:
             blacklist = [entry for entry in blacklist if entry[3] > now]
             clock, skipped = time.monotonic(), {}
             choice = choose_frontier(frontiers, pose[:2], costmap, [entry[:3] for entry in blacklist],
-                                     self.frontier_scoring, robot_yaw=pose[2], skipped=skipped)
+                                     self.frontier_scoring, robot_yaw=pose[2], skipped=skipped, visited=visited)
             self.timings.add("frontier_choice", time.monotonic() - clock)
             if choice is None and self.forget_obstacles():
                 continue  # what the laser marked may have closed the way: look again on the map alone
@@ -817,13 +819,18 @@ class NavNode:
             if outcome == PREEMPTED:
                 return finish(ExploreResult.PREEMPTED, "preempted")
             costmap = self.current_costmap()
-            if outcome != REACHED or explored_area(costmap) <= area_before:
+            gained = explored_area(costmap) - area_before
+            if outcome == REACHED and gained < self.frontier_scoring.min_gain:
+                # Driven there in vain: its cells are not a frontier worth a visit, however the map splits them.
+                visited = np.vstack([visited, seen])
+                rospy.loginfo("nav: explore: frontier at (%.1f, %.1f) dropped: %.1f m^2 of new area there",
+                              *choice.target_xy, max(0.0, gained))
+            elif outcome != REACHED:
                 place = (round(choice.frontier.centroid[0]), round(choice.frontier.centroid[1]))
                 unreachable[place] = unreachable.get(place, 0) + (outcome == UNREACHABLE)
                 retry = now + self.unreachable_retry if outcome == UNREACHABLE and unreachable[place] == 1 else math.inf
                 rospy.loginfo("nav: explore: frontier at (%.1f, %.1f) blacklisted%s: %s", *choice.target_xy,
-                              " for %.0f s" % self.unreachable_retry if math.isfinite(retry) else "",
-                              reason if outcome != REACHED else "no new area")
+                              " for %.0f s" % self.unreachable_retry if math.isfinite(retry) else "", reason)
                 blacklist.append((choice.frontier.centroid[0], choice.frontier.centroid[1], 1.0, retry))
         finish(ExploreResult.PREEMPTED, "shutting down")
 

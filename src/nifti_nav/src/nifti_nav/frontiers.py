@@ -13,6 +13,7 @@ from typing import Optional
 
 import numpy as np
 from scipy.ndimage import binary_dilation, distance_transform_edt, label
+from scipy.spatial import cKDTree
 
 from nifti_nav.planner import PlanResult, plan
 
@@ -203,18 +204,29 @@ def _turn(path, robot_yaw, look=1.0):
     return abs(math.atan2(math.sin(heading - robot_yaw), math.cos(heading - robot_yaw)))
 
 
+def _mostly_visited(frontier, costmap, visited, radius):
+    """Whether at least half of the frontier's cells lie within radius of a point of the cKDTree `visited`."""
+    distances, _ = visited.query(frontier_points(frontier, costmap), distance_upper_bound=radius)
+    return np.count_nonzero(np.isfinite(distances)) * 2 >= len(distances)
+
+
 def choose_frontier(frontiers, robot_xy, costmap, blacklist=(), scoring=None,
-                    robot_yaw=None, skipped=None) -> Optional[FrontierChoice]:
+                    robot_yaw=None, skipped=None, visited=None, visited_radius=1.0) -> Optional[FrontierChoice]:
     """Picks the frontier with the most unknown area seen per metre of travel (FrontierScoring).
 
     The robot drives to the non-lethal cell nearest to the centroid among those within
     robot_radius + 2 cells of the frontier; the gain is the unknown area visible from there.
     Frontiers whose centroid lies within a blacklist entry (x, y, radius) are skipped, as are
-    unreachable ones and those seeing less than min_gain. Returns None when no frontier is left.
-    skipped, a dict when given, counts the frontiers left out by reason: "blacklisted",
+    unreachable ones and those seeing less than min_gain. visited: world points ((N, 2)) of
+    frontiers already driven to in vain (frontier_points); a frontier with half its cells or more
+    within visited_radius of them is skipped: a long frontier along a wall breaks into pieces whose
+    centroids move, but its cells stay where they were. Returns None when no frontier is left.
+    skipped, a dict when given, counts the frontiers left out by reason: "blacklisted", "visited",
     "unreachable" (no target, or none connected to the robot), "small_gain".
     """
     skipped = {} if skipped is None else skipped
+    visited = np.asarray(visited if visited is not None else (), dtype=float).reshape(-1, 2)
+    visited = cKDTree(visited) if len(visited) else None
     scoring = scoring or FrontierScoring()
     scoring.validate()
     reach_m = costmap.params.robot_radius + 2.0 * costmap.resolution
@@ -223,6 +235,9 @@ def choose_frontier(frontiers, robot_xy, costmap, blacklist=(), scoring=None,
     for frontier in frontiers:
         if _is_blacklisted(frontier.centroid, blacklist):
             skipped["blacklisted"] = skipped.get("blacklisted", 0) + 1
+            continue
+        if visited is not None and _mostly_visited(frontier, costmap, visited, visited_radius):
+            skipped["visited"] = skipped.get("visited", 0) + 1
             continue
         target = _frontier_target(frontier, costmap, reach_m)
         if target is None or (reachable is not None and not reachable[costmap.world_to_cell(*target)]):

@@ -215,3 +215,17 @@ def test_a_frontier_seeing_too_little_is_left_out_and_counted():
     skipped = {}
     assert choose_frontier(frontiers, (1.0, 1.0), costmap, blacklist=[(3.1, 2.0, 1.0)], skipped=skipped) is None
     assert skipped == {"blacklisted": 1}
+
+
+def test_a_frontier_mostly_on_visited_cells_is_skipped_whatever_its_centroid():
+    costmap = build_costmap(half_known_room(), RESOLUTION, (0.0, 0.0))
+    frontiers = find_frontiers(costmap, min_size=5)
+    lower, upper = frontiers
+    robot = (1.0, 3.2)
+    visited = frontier_points(upper, costmap)[:9] + [0.05, 0.0]  # most of it, a little shifted
+    skipped = {}
+    choice = choose_frontier(frontiers, robot, costmap, visited=visited, skipped=skipped)
+    assert choice.frontier is lower and skipped == {"visited": 1}
+    few = frontier_points(upper, costmap)[:3]  # its end only: still worth the visit
+    assert choose_frontier(frontiers, robot, costmap, visited=few, visited_radius=0.2).frontier is upper
+    assert choose_frontier(frontiers, robot, costmap, visited=np.zeros((0, 2))).frontier is upper
