@@ -70,7 +70,7 @@ from nifti_nav.costmap import CostmapParams, build_costmap, clear_footprint_cell
 from nifti_nav.follower import PurePursuit, back_off_clear, clear_alternative, points_blocked, scan_points
 from nifti_nav.freshness import CycleLag, stale_input
 from nifti_nav.frontiers import (FrontierScoring, choose_frontier, find_frontiers, frontier_open_fraction,
-                                 frontier_points)
+                                 frontier_points, skipped_summary)
 from nifti_nav.planner import nearest_free_point, plan
 from nifti_nav.primitives import motion_is_free, plan_motion
 from nifti_nav.timing import Timings
@@ -801,10 +801,12 @@ class NavNode:
                 blacklist = [entry for entry in blacklist if not math.isfinite(entry[3])]  # retry them now
                 continue
             if choice is None:
-                left_out = "".join(", %d %s" % (n, why.replace("_", " ")) for why, n in sorted(skipped.items()))
                 return finish(ExploreResult.COMPLETE, "no reachable frontier left (%d frontiers%s; %d blacklisted)"
-                              % (len(frontiers), left_out, len(blacklist)))
+                              % (len(frontiers), skipped_summary(skipped), len(blacklist)))
             area_before = explored_area(costmap)
+            rospy.loginfo("nav: explore: to the frontier at (%.1f, %.1f): %.1f m^2 to see, %.1f m of path, %.0f deg "
+                          "of turn (%d frontiers%s)", *choice.target_xy, choice.gain_m2, choice.plan.length_m,
+                          math.degrees(choice.turn), len(frontiers), skipped_summary(skipped))
             seen = frontier_points(choice.frontier, costmap)
 
             def frontier_seen(pose, costmap):

@@ -266,6 +266,11 @@ def choose_frontier(frontiers, robot_xy, costmap, blacklist=(), scoring=None,
     return best
 
 
+def skipped_summary(skipped):
+    """", 2 small gain, 1 visited" for choose_frontier's skipped counts ("" when none was left out)."""
+    return "".join(", %d %s" % (n, why.replace("_", " ")) for why, n in sorted(skipped.items()))
+
+
 def _reachable_cells(costmap, robot_xy):
     """bool mask of the non-lethal cells 8-connected to the robot's cell (the robot's own cell counts even
     when lethal: the planner steps out of the inflated zone), or None when the robot is off the map."""

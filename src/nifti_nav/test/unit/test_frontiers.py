@@ -1,11 +1,11 @@
+import math
+
 import numpy as np
 import pytest
 
 from nifti_nav.costmap import build_costmap
-import math
-
 from nifti_nav.frontiers import (FrontierScoring, choose_frontier, find_frontiers, frontier_mask,
-                                 frontier_open_fraction, frontier_points, visible_unknown_area)
+                                 frontier_open_fraction, frontier_points, skipped_summary, visible_unknown_area)
 
 RESOLUTION = 0.1
 
@@ -229,3 +229,8 @@ def test_a_frontier_mostly_on_visited_cells_is_skipped_whatever_its_centroid():
     few = frontier_points(upper, costmap)[:3]  # its end only: still worth the visit
     assert choose_frontier(frontiers, robot, costmap, visited=few, visited_radius=0.2).frontier is upper
     assert choose_frontier(frontiers, robot, costmap, visited=np.zeros((0, 2))).frontier is upper
+
+
+def test_skipped_summary_reads_as_a_list():
+    assert skipped_summary({"visited": 1, "small_gain": 2}) == ", 2 small gain, 1 visited"
+    assert skipped_summary({}) == ""
