@@ -29,7 +29,8 @@ nothing),
 ~obstacle_memory 15 s (laser points near the robot where the way was blocked are marked in the costmap this long),
 ~frontier_seen_fraction 0.25 (explore: the drive to a frontier ends once less of it than this is still open),
 ~frontier_max_pocket_area 16 m^2 (explore: enclosed unknown pockets this small, inside objects or in their
-shadow, are no frontiers),
+shadow, are no frontiers), ~frontier_wall_gap 0.15 m (explore: unknown cells this close to an occupied one are
+no frontier: gaps in a wall mapped at a grazing angle),
 ~frontier_time_per_m 2.0 s (explore: a frontier's timeout is frontier_timeout plus this per metre of path over
 max_linear), ~frontier_gain_range 10 m, ~frontier_turn_cost 1.0 m/rad, ~frontier_travel_offset 2.0 m,
 ~frontier_min_gain 1.0 m^2 (explore: a frontier scores the unknown area seen from it within the gain range per
@@ -120,6 +121,7 @@ class NavNode:
         self.frontier_timeout = float(p("frontier_timeout", 90.0))
         self.frontier_seen_fraction = float(p("frontier_seen_fraction", 0.25))
         self.frontier_max_pocket = float(p("frontier_max_pocket_area", 16.0))
+        self.frontier_wall_gap = float(p("frontier_wall_gap", 0.15))
         self.frontier_time_per_m = float(p("frontier_time_per_m", 2.0))
         self.recovery_back_off = float(p("recovery_back_off", 0.3))
         self.frontier_scoring = FrontierScoring(gain_range=float(p("frontier_gain_range", 10.0)),
@@ -786,7 +788,7 @@ class NavNode:
             if goal.area_budget > 0 and explored_area(costmap) >= goal.area_budget:
                 return finish(ExploreResult.BUDGET_REACHED, "%.0f m^2 explored" % explored_area(costmap))
             clock = time.monotonic()
-            frontiers = find_frontiers(costmap, self.frontier_min_size, self.frontier_max_pocket)
+            frontiers = find_frontiers(costmap, self.frontier_min_size, self.frontier_max_pocket, self.frontier_wall_gap)
             self.timings.add("frontiers", time.monotonic() - clock)
             self.publish_frontiers(frontiers)
             now = rospy.Time.now().to_sec()
@@ -810,7 +812,8 @@ class NavNode:
             seen = frontier_points(choice.frontier, costmap)
 
             def frontier_seen(pose, costmap):
-                if frontier_open_fraction(seen, costmap, self.frontier_max_pocket) < self.frontier_seen_fraction:
+                if frontier_open_fraction(seen, costmap, self.frontier_max_pocket,
+                                          self.frontier_wall_gap) < self.frontier_seen_fraction:
                     return "frontier seen on the way"
                 return None
 

@@ -90,19 +90,34 @@ class FrontierChoice:
     score: float
 
 
-def frontier_mask(costmap, max_pocket_area=0.0):
+def frontier_mask(costmap, max_pocket_area=0.0, wall_gap=0.0):
     """Boolean [row, col] mask of known free cells with an unknown 4-neighbour. Unknown pockets enclosed by
     known cells (not touching the grid's edge) of at most max_pocket_area m^2 do not count: the inside of an
-    object, or a shadow behind it, that no viewpoint reveals."""
+    object, or a shadow behind it, that no viewpoint reveals. Nor do unknown cells within wall_gap [m] of an
+    occupied cell: a wall seen at a grazing angle is mapped with gaps up to twice that wide, and behind a gap
+    lies the wall's inside, not a way on (a door is far wider)."""
     unknown = costmap.unknown
     if max_pocket_area > 0:
         unknown = unknown & ~_small_pockets(unknown, max_pocket_area / costmap.resolution ** 2)
+    if wall_gap > 0:
+        unknown = unknown & ~_near_occupied(costmap, wall_gap)
     near_unknown = np.zeros_like(unknown)
     near_unknown[1:, :] |= unknown[:-1, :]
     near_unknown[:-1, :] |= unknown[1:, :]
     near_unknown[:, 1:] |= unknown[:, :-1]
     near_unknown[:, :-1] |= unknown[:, 1:]
     return costmap.free & near_unknown
+
+
+def _near_occupied(costmap, distance):
+    """Mask of the cells whose centres lie within distance [m] of an occupied cell's centre."""
+    reach = int(math.floor(distance / costmap.resolution + 1e-9))
+    occupied = costmap.grid >= costmap.params.occupied_threshold
+    if reach < 1:
+        return occupied
+    offsets = np.arange(-reach, reach + 1)
+    disk = np.hypot(offsets[:, None], offsets[None, :]) <= reach + 1e-9
+    return binary_dilation(occupied, structure=disk)
 
 
 def _small_pockets(unknown, max_cells):
@@ -118,11 +133,12 @@ def _small_pockets(unknown, max_cells):
     return small[labels]
 
 
-def find_frontiers(costmap, min_size=5, max_pocket_area=0.0):
-    """Frontier clusters of at least min_size cells, largest first (max_pocket_area: see frontier_mask)."""
+def find_frontiers(costmap, min_size=5, max_pocket_area=0.0, wall_gap=0.0):
+    """Frontier clusters of at least min_size cells, largest first (max_pocket_area, wall_gap: see
+    frontier_mask)."""
     if min_size < 1:
         raise ValueError(f"min_size must be >= 1, got {min_size}")
-    labels, count = label(frontier_mask(costmap, max_pocket_area), structure=_EIGHT_CONNECTED)
+    labels, count = label(frontier_mask(costmap, max_pocket_area, wall_gap), structure=_EIGHT_CONNECTED)
     every = np.argwhere(labels > 0)  # one pass over the grid, then grouped by label
     order = np.argsort(labels[every[:, 0], every[:, 1]], kind="stable")
     every = every[order]
@@ -294,12 +310,12 @@ def frontier_points(frontier, costmap):
     return np.stack(costmap.cell_to_world(cells[:, 0], cells[:, 1]), axis=1)
 
 
-def frontier_open_fraction(points, costmap, max_pocket_area=0.0):
+def frontier_open_fraction(points, costmap, max_pocket_area=0.0, wall_gap=0.0):
     """Fraction of the world points (a frontier's cells, see frontier_points) that are still frontier cells of
     costmap, or next to one (the map may shift by a cell). Points off the map count as closed."""
     points = np.asarray(points, dtype=float).reshape(-1, 2)
     if len(points) == 0:
         return 0.0
-    grown = binary_dilation(frontier_mask(costmap, max_pocket_area), structure=_EIGHT_CONNECTED)
+    grown = binary_dilation(frontier_mask(costmap, max_pocket_area, wall_gap), structure=_EIGHT_CONNECTED)
     rows, cols, inside = costmap.points_to_cells(points)
     return float(np.count_nonzero(grown[rows[inside], cols[inside]])) / len(points)

@@ -234,3 +234,17 @@ def test_a_frontier_mostly_on_visited_cells_is_skipped_whatever_its_centroid():
 def test_skipped_summary_reads_as_a_list():
     assert skipped_summary({"visited": 1, "small_gain": 2}) == ", 2 small gain, 1 visited"
     assert skipped_summary({}) == ""
+
+
+def test_gaps_in_a_mapped_wall_are_no_frontier_but_a_door_is():
+    grid = np.zeros((40, 80), dtype=np.int8)
+    grid[20:, :] = -1  # unknown beyond the wall
+    grid[20, :] = 100  # the wall's face ...
+    grid[20, 10:12] = -1  # ... with a 0.2 m gap where it was seen at a grazing angle
+    grid[20, 40:50] = -1  # and a 1 m door
+    costmap = build_costmap(grid, RESOLUTION, (0.0, 0.0))
+    assert frontier_mask(costmap)[19, 10:12].all()  # without the rule the gap is a frontier
+    mask = frontier_mask(costmap, wall_gap=0.15)
+    assert not mask[19, 5:20].any()
+    assert mask[19, 42:48].all()  # the door's middle stays a frontier
+    assert [f.size for f in find_frontiers(costmap, min_size=3, wall_gap=0.15)] == [8]  # a cell off each side
