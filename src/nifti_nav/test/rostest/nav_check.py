@@ -54,12 +54,18 @@ class NavCheck(unittest.TestCase):
 
         # Preemption: the robot is commanded to a halt within one control cycle (0.1 s) and stops.
         goto.send_goal(target(10.0, 3.5))
-        # Cancel once the robot drives (an event, not a guess of how long planning takes under load).
-        deadline = rospy.Time.now() + rospy.Duration(30.0)
-        while rospy.Time.now() < deadline and not (speeds and speeds[-1][1] > 0.1):
-            rospy.sleep(0.05)
+        # Cancel once the robot drives under this goal (events, not a guess of how long planning takes under
+        # load): the goal is active, and odometry received since then shows speed (not what is left of the
+        # previous goal's motion).
+        # The bound is wall time: in synchronous mode the clock races while nav is idle, before it takes the goal.
+        deadline = time.monotonic() + 30.0
+        while time.monotonic() < deadline and goto.get_state() == GoalStatus.PENDING:
+            time.sleep(0.01)
+        active_from = len(speeds)
+        while time.monotonic() < deadline and not any(s > 0.1 for _, s in speeds[active_from:]):
+            time.sleep(0.02)
         self.assertEqual(goto.get_state(), GoalStatus.ACTIVE, "the goal ended before the cancel")
-        self.assertGreater(speeds[-1][1], 0.1, "the robot was not driving before the cancel")
+        self.assertTrue(any(s > 0.1 for _, s in speeds[active_from:]), "the robot was not driving before the cancel")
         # Commands are told apart by arrival order: with the halt sent at once, the stop arrives within the
         # same /clock tick as the cancel, so a time stamp alone cannot order the two.
         cancelled, sent_before = rospy.Time.now(), len(commands)
