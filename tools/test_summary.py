@@ -8,11 +8,13 @@ import xml.etree.ElementTree as ET
 from pathlib import Path
 
 
-def reason_of(problem, lines=6):
-    """The last lines of a failure's message and text: the assertion that failed, for a log's tail."""
-    text = '\n'.join(t for t in (problem.get('message') or '', problem.text or '') if t.strip())
-    kept = [line.rstrip() for line in text.strip().splitlines() if line.strip()][-lines:]
-    return '\n    '.join(kept) if kept else '(no message)'
+def reason_of(problem, tail=4):
+    """A failure's message (rosunit puts it on the text's first line) and the last lines of its text (the
+    traceback's end), for a log's tail."""
+    lines = [line.rstrip() for line in (problem.text or '').strip().splitlines() if line.strip()]
+    message = (problem.get('message') or '').strip()
+    kept = ([message] if message else lines[:1]) + lines[-tail:]
+    return '\n    '.join(dict.fromkeys(kept)) if kept else '(no message)'
 
 
 def count_results(path, failures_only=False):

@@ -37,6 +37,15 @@ def test_failure_reason_is_the_tail_of_message_and_text(tmp_path):
     assert 'FAILED: c.t' in out.stdout and 'AssertionError: 3 != 4' in out.stdout
 
 
+def test_failure_reason_keeps_rosunits_first_line():
+    text = ('False is not true : error(unknown_robot_position)\n  File "a.py", line 57\n    yield\n'
+            '  File "b.py", line 42, in test\n    self.assertTrue(reply.accepted)\n')
+    problem = test_summary.ET.fromstring('<failure>%s</failure>' % text)
+    reason = test_summary.reason_of(problem)
+    assert reason.splitlines()[0] == 'False is not true : error(unknown_robot_position)'
+    assert reason.splitlines()[-1].strip() == 'self.assertTrue(reply.accepted)'
+
+
 def test_unreadable_file_counts_as_failure(tmp_path):
     (tmp_path / 'r.xml').write_text('<testsuite><testcase')
     assert test_summary.count_results(tmp_path / 'r.xml')[1] == 1

@@ -3,8 +3,8 @@
 The search is 8-connected with an octile heuristic; moving into a cell costs the step
 length times (1 + that cell's cost), so paths keep away from walls when it is cheap to.
 Diagonal steps may not cut the corner of a lethal cell. The search itself is C++
-(nifti_nav/grid_astar.h, bound as nifti_nav._search): its work grows with the cells it
-expands, not with the size of the map.
+(nifti_nav/grid_astar.h, bound as nifti_nav._search): past one allocation of per-cell
+arrays, its work grows with the cells it expands, not with the size of the map.
 """
 
 import math

@@ -28,6 +28,7 @@ from rospy.numpy_msg import numpy_msg
 
 from nifti_msgs.msg import Plan
 from nifti_ocu.browser import OcuBrowser
+from nifti_ocu.convert import yaw_of
 
 STOP_WITHIN = 0.5      # s, from the click on Stop to a zero velocity command that stays
 GOAL_TOLERANCE = 1.0   # m, the robot "is there"
@@ -60,9 +61,9 @@ class OcuCheck(unittest.TestCase):
 
     def on_odom(self, msg):
         with self.lock:
-            p, q = msg.pose.pose.position, msg.pose.pose.orientation
-            yaw = math.atan2(2.0 * (q.w * q.z + q.x * q.y), 1.0 - 2.0 * (q.y * q.y + q.z * q.z))
-            self.odom.append((msg.header.stamp.to_sec(), abs(msg.twist.twist.linear.x), p.x, p.y, yaw))
+            p = msg.pose.pose.position
+            self.odom.append((msg.header.stamp.to_sec(), abs(msg.twist.twist.linear.x), p.x, p.y,
+                              yaw_of(msg.pose.pose.orientation)))
             del self.odom[:-400]
 
     def wait(self, predicate, timeout, what):

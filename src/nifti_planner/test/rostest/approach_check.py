@@ -38,7 +38,13 @@ class ApproachCheck(unittest.TestCase):
 
         wait(lambda: "snapshot" in latest and latest["snapshot"].robot_pose_known, 60, "no knowledge")
         # Drive 3 m towards the car and 1.5 m to the left: views of its rear from a baseline.
-        reply = post(TaskRequest(task="go_here", arguments=["3.0", "1.5"]))
+        # The planner gets the same snapshot a moment later than this node: until then it answers that it does
+        # not know where the robot is (a refused task leaves nothing behind, so ask again).
+        def go_here():
+            reply = post(TaskRequest(task="go_here", arguments=["3.0", "1.5"]))
+            return reply if reply.accepted or "unknown_robot_position" not in reply.reason else None
+
+        reply = wait(go_here, 30, "the planner does not learn the robot's position")
         self.assertTrue(reply.accepted, reply.reason)
         plan = wait(lambda: finished(reply.plan_id), 120, "go_here not finished")
         self.assertEqual(plan.status, Plan.SUCCEEDED, plan.reason)
