@@ -269,9 +269,8 @@ class NavNode:
                 inside = (rows >= 0) & (rows < info.height) & (cols >= 0) & (cols < info.width)
                 grid[rows[inside], cols[inside]] = 100
             try:
-                previous = self.costmap if self.costmap is not None else self.last_costmap
-                if previous is not None and previous.resolution == info.resolution:
-                    self.costmap, _ = update_costmap(previous, grid, origin)
+                if self.last_costmap is not None:
+                    self.costmap, _ = update_costmap(self.last_costmap, grid, origin, info.resolution)
                 else:
                     self.costmap = build_costmap(grid, info.resolution, origin, self.costmap_params)
                 self.costmap_map, self.costmap_pose = msg, pose

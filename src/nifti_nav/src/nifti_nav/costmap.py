@@ -244,15 +244,16 @@ def changed_box(before, after):
     return int(rows[0]), int(rows[-1]) + 1, int(cols[0]), int(cols[-1]) + 1
 
 
-def update_costmap(previous, grid, origin=None):
+def update_costmap(previous, grid, origin=None, resolution=None):
     """The costmap of `grid`, computed from `previous` where only the cells that changed and those within
     clearance_limit of them are recomputed. A grid of another shape, origin or resolution is built afresh
     (build_costmap). `previous` is left as it is (a planner may still hold it). Returns (costmap, box): the
     changed (row0, row1, col0, col1) box, or None when nothing changed or the whole map was rebuilt."""
     origin = previous.origin if origin is None else tuple(float(v) for v in origin)
+    resolution = previous.resolution if resolution is None else resolution
     if (not isinstance(grid, np.ndarray) or grid.shape != previous.shape or grid.dtype != np.int8
-            or origin != previous.origin):
-        return build_costmap(grid, previous.resolution, origin, previous.params), None
+            or origin != previous.origin or resolution != previous.resolution):
+        return build_costmap(grid, resolution, origin, previous.params), None
     box = changed_box(previous.grid, grid)
     if box is None:
         return previous, None

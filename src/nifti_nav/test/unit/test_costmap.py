@@ -125,6 +125,8 @@ def test_update_leaves_the_previous_costmap_and_rebuilds_on_new_geometry(free_gr
     assert box is None and grown.shape == (60, 60) and not grown.lethal.any()
     shifted, box = update_costmap(after, moved, origin=(1.0, 0.0))
     assert box is None and shifted.origin == (1.0, 0.0)
+    finer, box = update_costmap(after, moved, resolution=0.05)
+    assert box is None and finer.resolution == 0.05 and finer.lethal.sum() > after.lethal.sum()
     assert changed_box(grid, grid) is None
 
 
