@@ -12,7 +12,7 @@ command at once and only zero commands until the next goal starts (the running g
 Out: cmd_vel (geometry_msgs/Twist), ~path (nav_msgs/Path), ~frontiers (visualization_msgs/MarkerArray),
 diagnostics (diagnostic_msgs/DiagnosticArray every 5 s: "nav: map computations", count, mean, max and last ms of
 costmap updates, frontier detection, frontier choice and planning, and map_cells).
-Parameters (defaults): ~robot_radius 0.42 m (planning: footprint + margin), ~footprint_radius 0.40 m (the
+Parameters (defaults): ~robot_radius 0.45 m (planning: footprint + margin), ~footprint_radius 0.40 m (the
 laser check of the arc ahead: the simulated robot's 0.35 m plus 5 cm for its unseen sides),
 ~inflation_radius 1.0 m, ~unknown_traversable false, ~control_rate 10 Hz, ~max_linear 0.5 m/s,
 ~max_angular 1.0 rad/s, ~max_linear_accel 0.5 m/s^2, ~max_angular_accel 1.5 rad/s^2, ~lookahead 0.6 m,
@@ -40,7 +40,9 @@ tried again after this),
 ~max_input_age 0.5 s (a command that would move the robot is sent only while the latest scan and the pose
 from tf are younger than this; otherwise zero, with the reason in the log),
 ~sync (default: /sim_sync/enabled, set by sim.launch at rate 0): take part in the simulator's synchronous
-mode, acking on /sim_sync/ack the simulated time up to which the simulator may step without a new command;
+mode, acking on /sim_sync/ack the simulated time up to which the simulator may step without a new command,
+and each map and scan it has taken in (as consumers `<name>/map`, `<name>/scan`), so that a control cycle at
+time t acts on the newest map and scan stamped before t in every run;
 otherwise control cycles that start more than a period late are counted and warned about every 10 s (the stack
 lags behind the clock),
 ~map_frame map, ~odom_frame odom, ~base_frame base_link.
@@ -69,7 +71,7 @@ from nifti_msgs.msg import (Collision, ExploreAction, ExploreFeedback, ExploreRe
                             MoveFeedback, MoveGoal, MoveResult, SyncAck, TopologicalGraph)
 from nifti_nav.costmap import CostmapParams, build_costmap, clear_footprint_cells, update_costmap
 from nifti_nav.follower import PurePursuit, back_off_clear, clear_alternative, points_blocked, scan_points
-from nifti_nav.freshness import CycleLag, stale_input
+from nifti_nav.freshness import CycleLag, Inbox, stale_input
 from nifti_nav.frontiers import (FrontierScoring, choose_frontier, find_frontiers, frontier_open_fraction,
                                  frontier_points, skipped_summary)
 from nifti_nav.planner import nearest_free_point, plan
@@ -91,8 +93,9 @@ def wrap(a):
 class NavNode:
     def __init__(self):
         p = lambda name, default: rospy.get_param("~" + name, default)  # noqa: E731
-        # 0.42 m: the simulated robot's 0.35 m footprint plus a margin for path smoothing and tracking error.
-        self.costmap_params = CostmapParams(robot_radius=float(p("robot_radius", 0.42)),
+        # 0.45 m: the laser check's 0.40 m footprint plus a map cell, so that no gap the planner takes is one
+        # the laser check refuses (0.42 m let it into a 0.83 m gap beside a car, where it stuck).
+        self.costmap_params = CostmapParams(robot_radius=float(p("robot_radius", 0.45)),
                                             inflation_radius=float(p("inflation_radius", 1.0)),
                                             unknown_traversable=bool(p("unknown_traversable", False)))
         self.costmap_params.validate()
@@ -148,7 +151,7 @@ class NavNode:
         # nothing more until the next goal starts (it may be busy with a costmap or a plan meanwhile).
         self.command_lock = threading.Lock()
         self.halted = False
-        self.map_msg = self.scan = None
+        self.maps, self.scans = Inbox(), Inbox()
         self.pose_stamp = None
         self.graphs = {}
         self.last_collision = None
@@ -182,6 +185,8 @@ class NavNode:
         if self.sync_pub is not None:  # join the synchronous barrier; idle cycles ack from a timer
             while rospy.get_time() == 0.0 and not rospy.is_shutdown():
                 time.sleep(0.01)  # the simulator repeats /clock while it waits for us
+            for product in ("map", "scan"):  # consumers from the start (a scan missed is sent again)
+                self.ack_consumed(product, rospy.Time(0))
             threading.Thread(target=self.idle_acks, daemon=True).start()
         # rviz's "2D Nav Goal" tool: a pose on ~goal becomes a GotoPose goal (replacing the one running).
         self.goal_client = actionlib.SimpleActionClient(rospy.resolve_name("~goto_pose"), GotoPoseAction)
@@ -196,13 +201,21 @@ class NavNode:
         if len(msg.data) != msg.info.width * msg.info.height:
             rospy.logwarn_throttle(5.0, "nav: map rejected: %d cells for %d x %d", len(msg.data), msg.info.width,
                                    msg.info.height)
+            self.ack_consumed("map", msg.header.stamp)
             return
         with self.lock:
-            self.map_msg = msg
+            self.maps.put(msg.header.stamp.to_sec(), msg)
+        self.ack_consumed("map", msg.header.stamp)
 
     def on_scan(self, msg):
         with self.lock:
-            self.scan = msg
+            self.scans.put(msg.header.stamp.to_sec(), msg)
+        self.ack_consumed("scan", msg.header.stamp)
+
+    def latest(self, inbox):
+        """The newest message of an inbox; in synchronous mode the newest stamped before now (Inbox)."""
+        with self.lock:
+            return inbox.latest(before=rospy.get_time() if self.sync_pub is not None else None)
 
     def on_graph(self, msg, source):
         with self.lock:
@@ -238,8 +251,7 @@ class NavNode:
         pose count as free (the robot stands there; a forward-looking laser never sees them). Rebuilt when a new
         map arrived or the robot moved a quarter metre since the last build. With clear_footprint false the
         map is taken as it is (built afresh, not cached)."""
-        with self.lock:
-            msg = self.map_msg
+        msg = self.latest(self.maps)
         if msg is None:
             return None
         if not clear_footprint:
@@ -302,6 +314,12 @@ class NavNode:
         if self.sync_pub is not None:
             self.sync_pub.publish(SyncAck(participant=rospy.get_name(), stamp=horizon, period=1.0 / self.rate_hz))
 
+    def ack_consumed(self, product, stamp):
+        """Synchronous mode: this node has taken in the `product` message stamped `stamp`."""
+        if self.sync_pub is not None:
+            self.sync_pub.publish(SyncAck(participant="%s/%s" % (rospy.get_name(), product), stamp=stamp,
+                                          period=0.0, product=product))
+
     def tick(self, rate):
         """rate.sleep() of a motion loop; in synchronous mode this control cycle is done (sleep_until)."""
         if self.sync_pub is None:
@@ -347,8 +365,8 @@ class NavNode:
     def send(self, v, w):
         cmd = Twist()
         if v != 0.0 or w != 0.0:
-            with self.lock:
-                scan_stamp = self.scan.header.stamp.to_sec() if self.scan is not None else None
+            scan = self.latest(self.scans)
+            scan_stamp = scan.header.stamp.to_sec() if scan is not None else None
             why = stale_input(rospy.get_time(), scan_stamp, self.pose_stamp, self.max_input_age)
             if why:
                 rospy.logwarn_throttle(2.0, "nav: not driving on stale input: %s", why)
@@ -374,8 +392,7 @@ class NavNode:
     def blocked(self, v, w, remaining=math.inf):
         """Whether the live scan blocks the arc of (v, w) over the blocked horizon, but not beyond the
         `remaining` path length (a goal near a wall is not blocked by it), or /collision fired just now."""
-        with self.lock:
-            scan = self.scan
+        scan = self.latest(self.scans)
         if v != 0.0 and self.touched():
             return True
         if scan is None or (v == 0.0 and w == 0.0):
@@ -400,8 +417,7 @@ class NavNode:
 
     def alternative(self, v, w, remaining):
         """A clear command near the blocked (v, w), or None (see clear_alternative)."""
-        with self.lock:
-            scan = self.scan
+        scan = self.latest(self.scans)
         points = self.remembered_points(scan) if scan is not None else None
         if points is None:
             return None
@@ -413,8 +429,7 @@ class NavNode:
         any mapped obstacle) in the costmap for obstacle_memory seconds, so that the next plan goes round what
         blocked the way. Points on mapped walls are left out: a few centimetres of SLAM offset would narrow
         every passage."""
-        with self.lock:
-            scan = self.scan
+        scan = self.latest(self.scans)
         points = self.remembered_points(scan) if scan is not None else None
         if points is None or self.obstacle_memory <= 0:
             return
@@ -582,8 +597,7 @@ class NavNode:
         metres if the laser points remembered from the way here leave the way back clear; then turn a quarter
         turn on the spot (safe for the round footprint)."""
         self.stop()
-        with self.lock:
-            scan = self.scan
+        scan = self.latest(self.scans)
         points = self.remembered_points(scan) if scan is not None else None
         if self.recovery_back_off > 0 and points is not None and back_off_clear(
                 points, self.footprint_radius, self.recovery_back_off):

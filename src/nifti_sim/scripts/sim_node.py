@@ -109,10 +109,13 @@ class SimNode:
 
     def on_sync_ack(self, msg):
         with self.lock:
-            change = self.barrier.ack(msg.participant, msg.stamp.to_sec(), msg.period, msg.leaving)
+            if msg.published:
+                self.barrier.published(msg.product, msg.stamp.to_sec())
+                return
+            change = self.barrier.ack(msg.participant, msg.stamp.to_sec(), msg.period, msg.leaving, msg.product)
         if change:
-            rospy.loginfo("nifti_sim: sync participant %s %s (period %s)", msg.participant, change,
-                          "every scan" if msg.period == 0 else "%.3f s" % msg.period)
+            rospy.loginfo("nifti_sim: sync participant %s %s (%s)", msg.participant, change,
+                          "every %s" % (msg.product or "scan") if msg.period == 0 else "period %.3f s" % msg.period)
 
     def wait_for_stack(self, now):
         """Synchronous mode: block until every participant lets the simulator step on from `now`. A scan

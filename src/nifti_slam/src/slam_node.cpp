@@ -282,6 +282,14 @@ class SlamNode {
     map_pub_.publish(msg);
     metadata_pub_.publish(msg.info);
     last_map_publish_ = stamp;
+    if (sync_pub_) {  // before this scan's ack: the simulator then waits for the map's consumers too
+      nifti_msgs::SyncAck announcement;
+      announcement.participant = ros::this_node::getName();
+      announcement.stamp = stamp;
+      announcement.product = "map";
+      announcement.published = true;
+      sync_pub_.publish(announcement);
+    }
   }
 
   bool onSaveMap(nifti_msgs::SaveMap::Request& req, nifti_msgs::SaveMap::Response& res) {

@@ -1,7 +1,8 @@
 """Whether the inputs a velocity command is computed from are recent enough to drive on, and whether the
 control cycles keep up with the clock."""
+import collections
 
-__all__ = ["CycleLag", "stale_input"]
+__all__ = ["CycleLag", "Inbox", "stale_input"]
 
 
 def stale_input(now, scan_stamp, pose_stamp, max_age):
@@ -47,3 +48,24 @@ class CycleLag:
         self.cycles = self.late = 0
         self.worst, self.reported = 0.0, now
         return text
+
+
+class Inbox:
+    """The latest messages of a topic with their stamps (s). latest(before=t) is the newest stamped before t:
+    in synchronous mode every message stamped before the clock's time is in hand (the simulator waits for
+    its consumers' acks), while one stamped at the clock's time may or may not have arrived yet, so a
+    control cycle that takes the newest before its own time acts the same in every run."""
+
+    def __init__(self, keep=2):
+        self.items = collections.deque(maxlen=keep)
+
+    def put(self, stamp, message):
+        if self.items and stamp < self.items[-1][0]:
+            self.items.clear()  # the clock went back (a restarted simulation)
+        self.items.append((float(stamp), message))
+
+    def latest(self, before=None):
+        for stamp, message in reversed(self.items):
+            if before is None or stamp < before - 1e-9:
+                return message
+        return None

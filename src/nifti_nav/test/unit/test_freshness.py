@@ -1,6 +1,6 @@
 import pytest
 
-from nifti_nav.freshness import CycleLag, stale_input
+from nifti_nav.freshness import CycleLag, Inbox, stale_input
 
 
 def test_fresh_inputs_drive():
@@ -34,3 +34,16 @@ def test_cycle_lag_reports_late_cycles_once_per_interval():
 def test_cycle_lag_needs_a_period():
     with pytest.raises(ValueError):
         CycleLag(0.0)
+
+
+def test_inbox_gives_the_newest_message_stamped_before_a_time():
+    box = Inbox()
+    assert box.latest() is None and box.latest(before=1.0) is None
+    box.put(2.0, "map 2")
+    assert box.latest() == "map 2" and box.latest(before=2.0) is None   # not yet: it may not have arrived
+    box.put(4.0, "map 4")
+    assert box.latest(before=4.0) == "map 2" and box.latest(before=4.1) == "map 4" and box.latest() == "map 4"
+    box.put(6.0, "map 6")                                               # keeps the latest two
+    assert box.latest(before=4.5) == "map 4" and box.latest(before=4.0) is None
+    box.put(1.0, "restarted")                                           # the clock went back
+    assert box.latest() == "restarted" and box.latest(before=1.0) is None

@@ -2,58 +2,73 @@
 
 A periodic participant (period > 0) acks a horizon: its next wake-up. The simulator keeps stepping while its
 time is before every horizon, so it reaches (or passes by less than a step) the time the participant waits
-for, then waits for its next ack. A scan participant (period 0) acks the stamp of the last scan it
-processed: the simulator does not step while a scan it published (`scan_published`) is not acked yet. A
-participant the simulator has waited on for `timeout` wall seconds is dropped (and reported); it joins again
-with its next ack.
+for, then waits for its next ack. A consumer (period 0) acks the stamp of the last item of a product it has
+consumed: the simulator's own scans (product "scan"), or data a participant publishes and announces (e.g.
+SLAM's "map"). The simulator does not step while a published item is not acked by every consumer of its
+product. A participant the simulator has waited on for `timeout` wall seconds is dropped (and reported); it
+joins again with its next ack.
 """
 from dataclasses import dataclass
 
-__all__ = ["Barrier", "Participant"]
+__all__ = ["Barrier", "Participant", "SCAN"]
 
 EPS = 1e-6
+SCAN = "scan"   # the product the simulator publishes itself
 
 
 @dataclass
 class Participant:
     period: float
     stamp: float
-    waiting_since: float = None   # wall time the simulator started waiting on it
+    product: str = SCAN            # consumers (period 0): what they consume
+    waiting_since: float = None    # wall time the simulator started waiting on it
 
 
 class Barrier:
     def __init__(self, timeout=5.0):
         self.timeout = float(timeout)
         self.participants = {}
-        self.scans = []               # stamps of published scans some scan participant has not acked yet
+        self.pending = {}   # product -> stamps published that some consumer of it has not acked yet
+
+    @property
+    def scans(self):
+        return self.pending.get(SCAN, [])
+
+    def published(self, product, stamp):
+        """An item of `product` stamped `stamp` was published (by the simulator, or announced by a participant)."""
+        self.pending.setdefault(product, []).append(float(stamp))
+        self._forget_consumed()
 
     def scan_published(self, stamp):
-        self.scans.append(float(stamp))
-        self._forget_acked_scans()
+        self.published(SCAN, stamp)
 
-    def _forget_acked_scans(self):
-        oldest = min((p.stamp for p in self.participants.values() if p.period == 0), default=float("inf"))
-        self.scans = [t for t in self.scans if t > oldest + EPS]
+    def _forget_consumed(self):
+        for product, stamps in self.pending.items():
+            oldest = min((p.stamp for p in self.participants.values() if p.period == 0 and p.product == product),
+                         default=float("inf"))
+            self.pending[product] = [t for t in stamps if t > oldest + EPS]
 
-    def ack(self, name, stamp, period, leaving=False):
+    def ack(self, name, stamp, period, leaving=False, product=SCAN):
         """Record an ack; returns "joined", "left" or "" (an update)."""
         if leaving:
             return "left" if self.participants.pop(name, None) is not None else ""
+        product = product or SCAN
         known = self.participants.get(name)
         if known is None:
-            self.participants[name] = Participant(float(period), float(stamp))
+            self.participants[name] = Participant(float(period), float(stamp), product)
+            self._forget_consumed()
             return "joined"
-        known.period = float(period)
+        known.period, known.product = float(period), product
         known.stamp = max(known.stamp, float(stamp))
         known.waiting_since = None
-        self._forget_acked_scans()
+        self._forget_consumed()
         return ""
 
     def holds(self, participant, now):
         """Whether the participant holds the step from simulated time `now`."""
         if participant.period > 0:
             return now >= participant.stamp  # exact: a clock a hair short of it must step once more
-        return any(s > participant.stamp + EPS for s in self.scans)
+        return any(s > participant.stamp + EPS for s in self.pending.get(participant.product, ()))
 
     def blocking(self, now, wall_now):
         """(names the next step from simulated time `now` waits on, names dropped now for timing out)."""
@@ -69,8 +84,11 @@ class Barrier:
                 dropped.append(name)
             else:
                 waiting.append(name)
+        if dropped:
+            self._forget_consumed()
         return waiting, dropped
 
     def waits_for_a_scan(self, names):
-        """Whether one of these participants is a scan participant (whose scan might have been lost)."""
-        return any(name in self.participants and self.participants[name].period == 0 for name in names)
+        """Whether one of these participants consumes scans (a scan might have been lost: send it again)."""
+        return any(name in self.participants and self.participants[name].period == 0
+                   and self.participants[name].product == SCAN for name in names)

@@ -44,3 +44,34 @@ def test_leaving_and_stale_acks():
     b.ack("slam", 0.3, 0.0)                               # an older ack never moves it back
     assert b.participants["slam"].stamp == 0.5
     assert b.ack("slam", 0.0, 0.0, leaving=True) == "left" and not b.participants
+
+
+def test_a_product_announced_by_a_participant_holds_the_step_until_its_consumers_ack_it():
+    b = Barrier()
+    b.ack("slam", 0.0, 0.0)
+    b.ack("nav/map", 0.0, 0.0, product="map")
+    b.scan_published(2.0)
+    b.published("map", 2.0)                              # SLAM's map of that scan, announced before its ack
+    b.ack("slam", 2.0, 0.0)
+    assert b.blocking(2.0, 0.0) == (["nav/map"], [])     # the scan is done, the map not yet taken
+    assert not b.waits_for_a_scan(["nav/map"])           # no scan to send again for a map consumer
+    b.ack("nav/map", 2.0, 0.0, product="map")
+    assert b.blocking(2.0, 0.0) == ([], []) and b.pending == {"scan": [], "map": []}
+
+
+def test_an_ack_that_overtakes_the_announcement_counts():
+    b = Barrier()
+    b.ack("nav/map", 0.0, 0.0, product="map")
+    b.ack("nav/map", 2.0, 0.0, product="map")            # consumer's ack arrived first (another connection)
+    b.published("map", 2.0)
+    assert b.blocking(2.0, 0.0) == ([], [])
+
+
+def test_products_without_consumers_are_not_kept_and_a_dropped_consumer_releases_them():
+    b = Barrier(timeout=1.0)
+    b.published("map", 1.0)
+    assert b.pending["map"] == []
+    b.ack("nav/map", 0.0, 0.0, product="map")
+    b.published("map", 2.0)
+    assert b.blocking(2.0, 10.0) == (["nav/map"], [])
+    assert b.blocking(2.0, 11.5) == ([], ["nav/map"]) and b.pending["map"] == []
