@@ -3,8 +3,9 @@
 #
 #   bash catkin_ws_setup.sh [--skip-install]              install + build
 #   bash catkin_ws_setup.sh test [--skip-install]         install + build + every test
-#   bash catkin_ws_setup.sh demo [--skip-install] [--duration S] [--world NAME]
-#                                                         install + build + headless default mission
+#   bash catkin_ws_setup.sh demo [--skip-install] [--world NAME|PATH/world.yaml] [--rate R] [--duration S]
+#                                [--report DIR] [--operator FILE]
+#                                                         install + build + the mission, headless, its report
 #
 # Idempotent: a second run on a set-up machine only checks and rebuilds what changed.
 set -euo pipefail
@@ -23,12 +24,17 @@ usage: bash catkin_ws_setup.sh [VERB] [OPTIONS]
 verbs:
   (none)     install the Debian and PyPI dependencies, then build the workspace (Release)
   test       install + build + run every test (pytest, gtest, rostest); prints 'N passed, N failed'
-  demo       install + build + launch the default mission headless (launch/demo.launch)
+  demo       install + build + run the mission headless (launch/mission.launch): the operator played from a
+             script, the mission report written; exits 0 when the mission was completed
 
 options:
   --skip-install   do not check or install dependencies
-  --duration S     demo only: stop the demo after S seconds of wall time (default: run until Ctrl-C)
-  --world NAME     demo only: simulator world name or path to a world.yaml
+  --world W        demo only: simulator world name or path to a world.yaml (default tunnel_accident)
+  --rate R         demo only: simulated seconds per wall second; 0 = synchronous, as fast as the stack allows
+                   (default 1)
+  --duration S     demo only: end the mission after S simulated seconds (default: when the script is done)
+  --report DIR     demo only: where the report goes (default missions/<world>-<date-time>/)
+  --operator FILE  demo only: the operator script (default launch/operator/explore_and_report.yaml)
   -h, --help       show this help
 EOF
 }
@@ -40,6 +46,9 @@ VERB=build
 SKIP_INSTALL=0
 DURATION=""
 WORLD=""
+RATE=""
+REPORT=""
+OPERATOR=""
 verb_given=0
 while [ $# -gt 0 ]; do
   case "$1" in
@@ -54,13 +63,24 @@ while [ $# -gt 0 ]; do
     --world)
       [ $# -ge 2 ] || die_usage "--world needs a world name or path"
       WORLD="$2"; shift ;;
+    --rate)
+      [ $# -ge 2 ] || die_usage "--rate needs a number"
+      [[ "$2" =~ ^[0-9]+([.][0-9]+)?$ ]] || die_usage "--rate needs a number >= 0, got '$2'"
+      RATE="$2"; shift ;;
+    --report)
+      [ $# -ge 2 ] || die_usage "--report needs a folder"
+      REPORT="$2"; shift ;;
+    --operator)
+      [ $# -ge 2 ] || die_usage "--operator needs an operator script (YAML)"
+      [ -f "$2" ] || die_usage "--operator: no such file '$2'"
+      OPERATOR="$(cd "$(dirname "$2")" && pwd)/$(basename "$2")"; shift ;;
     -h|--help) usage; exit 0 ;;
     *) die_usage "unknown argument '$1'" ;;
   esac
   shift
 done
-if [ "$VERB" != demo ] && { [ -n "$DURATION" ] || [ -n "$WORLD" ]; }; then
-  die_usage "--duration and --world go with the demo verb"
+if [ "$VERB" != demo ] && [ -n "$DURATION$WORLD$RATE$REPORT$OPERATOR" ]; then
+  die_usage "--world, --rate, --duration, --report and --operator go with the demo verb"
 fi
 
 # Debian's ROS and its CMake must see Debian's python3, never a pyenv or other interpreter first on PATH.
@@ -178,22 +198,31 @@ do_test() {
 
 do_demo() {
   enter_workspace
-  local args=()
-  [ -n "$WORLD" ] && args+=("world:=$WORLD")
+  local world="${WORLD:-tunnel_accident}"
+  if [ -f "$world" ]; then world="$(cd "$(dirname "$world")" && pwd)/$(basename "$world")"; fi
+  local label
+  label="$(basename "$( [ -f "$world" ] && dirname "$world" || echo "$world")" | tr -c 'A-Za-z0-9_.\n-' _)"
+  local report="${REPORT:-$ROOT/missions/$label-$(date +%Y%m%d-%H%M%S)}"
+  mkdir -p "$report"
+  report="$(cd "$report" && pwd)"
+  local args=("world:=$world" "report:=$report" "rate:=${RATE:-1}" "duration:=${DURATION:-0}")
+  [ -n "$OPERATOR" ] && args+=("operator:=$OPERATOR")
   local token
   token="$("$VENV/bin/python" -c 'import secrets; print(secrets.token_urlsafe(18))')"
   args+=("ocu_token:=$token")
-  log "demo: roslaunch launch/demo.launch ${args[*]:-} (headless); it runs these nodes:"
-  roslaunch --nodes "$ROOT/launch/demo.launch" "${args[@]}" | sed 's/^/[catkin_ws_setup]   /'
+  log "demo: roslaunch launch/mission.launch ${args[*]/ocu_token:=*/ocu_token:=...} (headless); it runs these nodes:"
+  roslaunch --nodes "$ROOT/launch/mission.launch" "${args[@]}" | sed 's/^/[catkin_ws_setup]   /'
   log "demo: Operator Control Unit (open in a browser on this machine): http://127.0.0.1:8080/?token=$token"
-  if [ -n "$DURATION" ]; then
-    local rc=0
-    timeout --signal=INT --kill-after=20 "$DURATION" roslaunch "$ROOT/launch/demo.launch" "${args[@]}" || rc=$?
-    # 124: stopped by --duration, which is the expected end.
-    if [ "$rc" = 124 ]; then log "demo: stopped after ${DURATION} s"; return 0; fi
-    return "$rc"
+  log "demo: the report goes to $report"
+  roslaunch "$ROOT/launch/mission.launch" "${args[@]}" || log "demo: roslaunch exited with status $?"
+  if [ ! -f "$report/report.json" ]; then
+    log "demo: no report was written" >&2
+    return 1
   fi
-  exec roslaunch "$ROOT/launch/demo.launch" "${args[@]}"
+  local line rc=0
+  line="$("$VENV/bin/python" -m nifti_mission.summary "$report/report.json")" || rc=$?
+  log "$line"
+  return "$rc"
 }
 
 if [ "$SKIP_INSTALL" = 0 ]; then

@@ -8,7 +8,7 @@ catkin_python_setup()
 catkin_package()
 
 catkin_install_python(PROGRAMS
-  scripts/dialogue_node.py scripts/speech_node.py scripts/voice_node.py
+  scripts/dialogue_node.py scripts/speech_node.py scripts/voice_node.py scripts/operator_script_node.py
   scripts/interpret scripts/recognize scripts/console
   DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 

@@ -14,6 +14,8 @@
   <exec_depend>nifti_msgs</exec_depend>
   <exec_depend>geometry_msgs</exec_depend>
   <exec_depend>diagnostic_msgs</exec_depend>
+  <exec_depend>std_msgs</exec_depend>
+  <exec_depend>python3-yaml</exec_depend>
   <exec_depend>espeak-ng</exec_depend>
   <exec_depend>sox</exec_depend>
   <test_depend>python3-pytest</test_depend>

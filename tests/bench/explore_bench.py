@@ -22,7 +22,6 @@ costmap_, frontiers_, frontier_choice_, plan_ + mean_ms/max_ms/last_ms/count, an
 """
 import argparse
 import json
-import math
 import os
 import re
 import subprocess
@@ -31,7 +30,6 @@ import time
 from pathlib import Path
 
 import numpy as np
-from scipy import ndimage
 
 ROOT = Path(__file__).resolve().parents[2]
 MAKE_WORLDS = ROOT / "src" / "nifti_sim" / "scripts" / "make_worlds.py"
@@ -41,22 +39,9 @@ from private_master import free_port, start_launch, stop_launch  # noqa: E402
 
 def reachable_free_area(world_name):
     """m^2 of free world cells connected to the robot's start (objects count as obstacles)."""
-    from nifti_sim.world import load_world
+    from nifti_sim.world import load_world, reachable_free_area as reachable
 
-    world = load_world(world_name)
-    rows, cols = world.occupied.shape
-    ys, xs = np.mgrid[0:rows, 0:cols]
-    px = world.origin[0] + (xs + 0.5) * world.resolution
-    py = world.origin[1] + (rows - 1 - ys + 0.5) * world.resolution
-    blocked = world.occupied.copy()
-    for obj in world.objects:
-        length, width, _ = obj.dimensions
-        c, s = math.cos(obj.yaw), math.sin(obj.yaw)
-        lx, ly = c * (px - obj.x) + s * (py - obj.y), -s * (px - obj.x) + c * (py - obj.y)
-        blocked |= (np.abs(lx) <= length / 2) & (np.abs(ly) <= width / 2)
-    labels, _ = ndimage.label(~blocked)
-    row, col = world.world_to_cell(*world.robot_start[:2])
-    return float(np.count_nonzero(labels == labels[row, col])) * world.resolution ** 2
+    return reachable(load_world(world_name))
 
 
 def worker(world_name, rate, budget, out_path):

@@ -10,7 +10,7 @@ hold. The baseline in the same run is the grid as JSON (what a rosbridge-style p
 json_map_ms, json_bytes_per_map_update. map_push_full_ms / bytes_full_map: the final map for a page that
 connects then (every tile).
 
-Live (a ROS master of its own): launch/demo.launch with tour:=false and headless chromium on the page.
+Live (a ROS master of its own): launch/demo.launch (the stack, no operator script) and headless chromium on the page.
 camera_fps: camera frames the page drew a second; idle_cpu_percent: CPU of the ocu process (% of one core)
 with the page open and nobody at it; command_latency_ms: median over --commands clicks on Explore from the
 page's send to the new plan on /planner/plan (the planner has then taken the /planner/post_task call; an
@@ -189,7 +189,7 @@ def live_figures(world, seconds, commands):
     env = dict(os.environ, ROS_MASTER_URI="http://127.0.0.1:%d" % master, ROS_HOME=str(workdir / "ros_home"))
     with open(workdir / "launch.log", "w") as log:
         launch = start_launch(["-p", str(master), str(ROOT / "launch" / "demo.launch"), "world:=" + world,
-                               "tour:=false", "ocu_port:=%d" % port, "ocu_token:=" + token], env, log)
+                               "ocu_port:=%d" % port, "ocu_token:=" + token], env, log)
         try:
             out = workdir / "live.json"
             subprocess.run([sys.executable, __file__, "--worker", str(port), token, str(seconds), str(commands), str(out)],

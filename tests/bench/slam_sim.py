@@ -35,7 +35,7 @@ from scipy import ndimage
 ROOT = Path(__file__).resolve().parents[2]
 from nifti_sim.motion import waypoint_command, wrap_angle  # noqa: E402
 from nifti_sim.simulator import Simulator  # noqa: E402
-from nifti_sim.world import load_world  # noqa: E402
+from nifti_sim.world import load_world, occupancy_with_objects  # noqa: E402
 
 SIM_ODOMETRY_ALPHAS = (0.02, 0.01, 0.02, 0.01)  # sim_node.py's default ~odometry_alphas
 SCAN_PERIOD = 0.1
@@ -86,22 +86,6 @@ def drive(world, seed, log_path, linear_speed=0.5, angular_speed=0.8, tolerance=
                     truth.append(sim.true_pose)
                     odometry.append(sim.odom_pose)
     return stamps, truth, odometry, collisions
-
-
-def world_occupancy(world):
-    """Walls and objects as a bool image in the world's pixel grid (row 0 = top)."""
-    occupied = world.occupied.copy()
-    rows, cols = occupied.shape
-    ys, xs = np.mgrid[0:rows, 0:cols]
-    px = world.origin[0] + (xs + 0.5) * world.resolution
-    py = world.origin[1] + (rows - 1 - ys + 0.5) * world.resolution
-    for obj in world.objects:
-        length, width, _ = obj.dimensions
-        c, s = math.cos(obj.yaw), math.sin(obj.yaw)
-        lx = c * (px - obj.x) + s * (py - obj.y)
-        ly = -s * (px - obj.x) + c * (py - obj.y)
-        occupied |= (np.abs(lx) <= length / 2) & (np.abs(ly) <= width / 2)
-    return occupied
 
 
 def map_agreement(world, occupied_world, map_base, start):
@@ -165,7 +149,7 @@ def run_world(tool, world_name, seed, workdir, extra):
     start = truth[0]
     slam_errors = position_errors(stamps, truth, load_estimate(out), start)
     odom_errors = np.asarray([math.hypot(*np.subtract(relative(start, p)[:2], o[:2])) for p, o in zip(truth, odometry)])
-    agreement, occupied_agreement = map_agreement(world, world_occupancy(world), map_base, start)
+    agreement, occupied_agreement = map_agreement(world, occupancy_with_objects(world), map_base, start)
     return {
         "ate_rms_m": float(np.sqrt(np.mean(slam_errors ** 2))),
         "ate_max_m": float(slam_errors.max()),

@@ -293,9 +293,13 @@ class NavNode:
         return self.costmap
 
     def robot_pose(self):
-        """(x, y, yaw) of base_link in the map frame, or None."""
+        """(x, y, yaw) of base_link in the map frame, or None. In synchronous mode at the stamp of the scan a
+        control cycle acts on (SLAM's map -> odom for it went out before the simulator stepped on), else the
+        latest."""
+        scan = self.latest(self.scans) if self.sync_pub is not None else None
+        at = scan.header.stamp if scan is not None else rospy.Time(0)
         try:
-            t = self.tf_buffer.lookup_transform(self.map_frame, self.base_frame, rospy.Time(0), self.tf_wait)
+            t = self.tf_buffer.lookup_transform(self.map_frame, self.base_frame, at, self.tf_wait)
         except (tf2_ros.LookupException, tf2_ros.ConnectivityException, tf2_ros.ExtrapolationException):
             return None
         self.pose_stamp = t.header.stamp.to_sec()

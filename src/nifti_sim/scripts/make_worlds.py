@@ -2,8 +2,9 @@
 """Regenerates the shipped worlds (map.png + world.yaml) from the layouts below, or writes a generated one.
 
     make_worlds.py [--out DIR]                  the shipped worlds (default: the package's worlds/ folder)
-    make_worlds.py --world large_yard --out DIR  one world by name, shipped or generated (GENERATED: too
-                                                 large to ship, made for benchmarks)
+    make_worlds.py --world large_yard --out DIR  one world by name, shipped or generated (GENERATED: not
+                                                 shipped: large_yard for benchmarks, one_car_yard for the
+                                                 mission rostest, kept in nifti_mission/test/worlds)
 """
 import argparse
 from pathlib import Path
@@ -149,8 +150,19 @@ def large_yard():
     return p, (4.0, 52.0, 0.0), objects
 
 
+def one_car_yard():
+    """A 20 x 12 m walled yard, a wall closing off a bay in its south-west, one car with its rear to the start:
+    the mission rostest's world."""
+    t = 0.3
+    p = Plan(20.0, 12.0)
+    p.border(t)
+    p.vwall(7.0, 0.0, 5.0, t)
+    objects = [("car_1", "car", 13.0, 8.5, 0.0, "red")]
+    return p, (2.5, 8.0, 0.0), objects
+
+
 WORLDS = {"tunnel_accident": tunnel_accident, "office_rescue": office_rescue}
-GENERATED = {"large_yard": large_yard}
+GENERATED = {"large_yard": large_yard, "one_car_yard": one_car_yard}
 
 
 def write_world(out_dir, name, builder):

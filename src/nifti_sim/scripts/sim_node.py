@@ -90,7 +90,7 @@ class SimNode:
         self.sync_expect = [n for n in str(rospy.get_param("~sync_expect", "")).replace(",", " ").split() if n]
         self.sync_startup_timeout = positive("sync_startup_timeout", 120.0)
         self._clock_sent = -math.inf
-        self.last_scan = None
+        self.last_scan = self.last_image = None
         if self.rate == 0:
             rospy.Subscriber("/sim_sync/ack", SyncAck, self.on_sync_ack, queue_size=100)
         self._last_bad_command = -math.inf
@@ -118,8 +118,8 @@ class SimNode:
                           "every %s" % (msg.product or "scan") if msg.period == 0 else "period %.3f s" % msg.period)
 
     def wait_for_stack(self, now):
-        """Synchronous mode: block until every participant lets the simulator step on from `now`. A scan
-        still not acked after a second is sent again (a subscriber that connected late missed it)."""
+        """Synchronous mode: block until every participant lets the simulator step on from `now`. A scan or
+        image still not acked after a second is sent again (a subscriber that connected late missed it)."""
         resent = time.monotonic()
         while not rospy.is_shutdown():
             with self.lock:
@@ -130,12 +130,15 @@ class SimNode:
             if not waiting:
                 return
             self.repeat_clock()
-            if time.monotonic() - resent > 1.0 and self.last_scan is not None:
+            if time.monotonic() - resent > 1.0:
                 resent = time.monotonic()
                 with self.lock:
-                    waits_for_scan = self.barrier.waits_for_a_scan(waiting)
-                if waits_for_scan:
+                    products = self.barrier.awaited_products(waiting)
+                if "scan" in products and self.last_scan is not None:
                     self.scan_pub.publish(self.last_scan)
+                if "image" in products and self.last_image is not None:
+                    self.info_pub.publish(self.last_image[1])
+                    self.image_pub.publish(self.last_image[0])
             time.sleep(0.0005)
 
     def repeat_clock(self):
@@ -255,14 +258,15 @@ class SimNode:
         img.header.stamp, img.header.frame_id = stamp, self.frames["camera"]
         img.height, img.width, img.encoding, img.step = cam.height, cam.width, "rgb8", cam.width * 3
         img.data = pixels.tobytes()
-        self.image_pub.publish(img)
         info = CameraInfo()
         info.header = img.header
         info.height, info.width = cam.height, cam.width
         info.distortion_model = DISTORTION_MODEL
         info.K = cam.intrinsics()
         info.R = [1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0]
-        self.info_pub.publish(info)
+        self.info_pub.publish(info)  # before the image: a consumer needs it to take the image
+        self.image_pub.publish(img)
+        self.last_image = (img, info)
 
     def publish_motion(self, stamp):
         odom = self.sim.odom_pose
@@ -307,6 +311,9 @@ class SimNode:
                 self.publish_scan(stamp)
             if self.sim.time + 1e-9 >= next_image:
                 next_image += self.camera_period
+                if self.rate == 0:
+                    with self.lock:
+                        self.barrier.published("image", stamp.to_sec())
                 self.publish_image(stamp)
             if self.rate > 0:
                 delay = wall_start + self.sim.time / self.rate - time.monotonic()

@@ -76,10 +76,13 @@ class SlamNode {
     reset_srv_ = private_nh_.advertiseService("reset", &SlamNode::onReset, this);
     scan_sub_ = nh_.subscribe("scan", 5, &SlamNode::onScan, this);
 
-    // map -> odom goes out from its own thread so that long filter updates never starve tf.
+    // map -> odom goes out from its own thread so that long filter updates never starve tf. In synchronous
+    // mode it goes out with each scan's ack instead, stamped from the scan: the same transforms in every run.
     ros::NodeHandle tf_nh;
     tf_nh.setCallbackQueue(&tf_queue_);
-    tf_timer_ = tf_nh.createTimer(ros::Duration(transform_period_), &SlamNode::publishTransform, this);
+    if (!sync_pub_) {
+      tf_timer_ = tf_nh.createTimer(ros::Duration(transform_period_), &SlamNode::publishTransform, this);
+    }
     tf_spinner_ = std::make_unique<ros::AsyncSpinner>(1, &tf_queue_);
     tf_spinner_->start();
     ROS_INFO("nifti_slam: %d particles, proposal %d, %.3f m cells, update every %.2f m / %.2f rad",
@@ -100,6 +103,7 @@ class SlamNode {
       }
       return;
     }
+    sendMapToOdom(stamp + ros::Duration(transform_tolerance_));  // every scan's tf before its ack
     nifti_msgs::SyncAck ack;
     ack.participant = ros::this_node::getName();
     ack.stamp = stamp;
@@ -218,6 +222,10 @@ class SlamNode {
   }
 
   void publishTransform(const ros::TimerEvent&) {
+    sendMapToOdom(ros::Time::now() + ros::Duration(transform_tolerance_));
+  }
+
+  void sendMapToOdom(const ros::Time& stamp) {
     geometry_msgs::TransformStamped t;
     {
       std::lock_guard<std::mutex> lock(transform_mutex_);
@@ -226,7 +234,7 @@ class SlamNode {
       t.transform.translation.y = map_to_odom_.y;
       t.transform.rotation = yawQuaternion(map_to_odom_.yaw);
     }
-    t.header.stamp = ros::Time::now() + ros::Duration(transform_tolerance_);
+    t.header.stamp = stamp;
     t.header.frame_id = map_frame_;
     t.child_frame_id = odom_frame_;
     tf_broadcaster_.sendTransform(t);

@@ -10,6 +10,8 @@ Service ~learn_instance (nifti_msgs/LearnInstance): learn an instance from a box
 
 Parameters (defaults): ~car_model (the package's models/car_rear_hog_svm.npz), ~car_threshold (the model's),
 ~rate 2.0 Hz (frames processed at most; the latest frame wins), ~map_frame map, ~tf_timeout 0.3 s,
+~sync (default /sim_sync/enabled: the simulator's synchronous mode; every frame is taken, by its stamp at most
+~rate, and acked on /sim_sync/ack as consumer `<name>/image`, so that the simulator waits for vision),
 ~seed_threshold 1.0 (disabled; below 1: a car detection this confident, not overlapping a known instance,
 seeds a new fern instance that confirms it later), ~max_instances 4, ~instances_file
 (nifti_vision_instances.npz, relative to ROS_HOME: learnt instances are saved on change and loaded at start;
@@ -17,6 +19,7 @@ empty: not kept), ~debug_image true.
 """
 import os
 import threading
+import time
 
 import cv2
 import numpy as np
@@ -25,7 +28,7 @@ import rospy
 import tf2_ros
 from sensor_msgs.msg import CameraInfo, Image, RegionOfInterest
 
-from nifti_msgs.msg import BearingDetection, BearingDetectionArray
+from nifti_msgs.msg import BearingDetection, BearingDetectionArray, SyncAck
 from nifti_msgs.srv import LearnInstance, LearnInstanceResponse
 from nifti_sim.camera_model import EquirectangularCamera
 from nifti_vision.bearings import box_ray
@@ -57,6 +60,10 @@ class DetectorNode:
         self.period = rospy.Duration(1.0 / max(0.1, float(p("~rate", 2.0))))
         self.map_frame = p("~map_frame", "map")
         self.tf_timeout = rospy.Duration(float(p("~tf_timeout", 0.3)))
+        self.sync_pub = None
+        if bool(p("~sync", p("/sim_sync/enabled", False))):
+            self.sync_pub = rospy.Publisher("/sim_sync/ack", SyncAck, queue_size=10, latch=True)
+            self.tf_timeout = rospy.Duration(0)  # simulated time stands while a frame is owed: never wait on it
         self.seed_threshold = float(p("~seed_threshold", 1.0))
         self.max_instances = int(p("~max_instances", 4))
         self.instances_file = p("~instances_file", "nifti_vision_instances.npz")
@@ -85,6 +92,8 @@ class DetectorNode:
         rospy.Subscriber("omnicam/camera_info", CameraInfo, self.on_info, queue_size=1)
         rospy.Subscriber("omnicam/image_raw", Image, self.on_image, queue_size=1, buff_size=2 ** 22)
         rospy.Service("~learn_instance", LearnInstance, self.learn_instance)
+        if self.sync_pub is not None:
+            self.ack_image(rospy.Time(0))  # a consumer of the simulator's images from the start
         threading.Thread(target=self.worker, daemon=True).start()
         rospy.loginfo("vision: car model %s (threshold %.2f), %d learnt instances", model, self.car_threshold,
                       len(self.instance_labels()))
@@ -108,14 +117,22 @@ class DetectorNode:
         while not rospy.is_shutdown():
             with self.lock:
                 msg, self.latest = self.latest, None
-            if msg is None or msg.header.stamp - self.last_processed < self.period:
-                rospy.sleep(0.02)
+            if msg is None:
+                time.sleep(0.005) if self.sync_pub is not None else rospy.sleep(0.02)
                 continue
-            self.last_processed = msg.header.stamp
-            try:
-                self.process(msg)
-            except ValueError as error:
-                rospy.logwarn_throttle(10, "vision: frame skipped: %s", error)
+            if msg.header.stamp - self.last_processed >= self.period:
+                self.last_processed = msg.header.stamp
+                try:
+                    self.process(msg)
+                except ValueError as error:
+                    rospy.logwarn_throttle(10, "vision: frame skipped: %s", error)
+            self.ack_image(msg.header.stamp)
+
+    def ack_image(self, stamp):
+        """Synchronous mode: the frame stamped `stamp` is done (processed, or left out by ~rate)."""
+        if self.sync_pub is not None:
+            self.sync_pub.publish(SyncAck(participant=rospy.get_name() + "/image", stamp=stamp, period=0.0,
+                                          product="image"))
 
     def camera_pose(self, header):
         t = self.tf_buffer.lookup_transform(self.map_frame, header.frame_id, header.stamp, self.tf_timeout)

@@ -21,6 +21,8 @@ class GroundTruthIsolation(unittest.TestCase):
         self.assertIn("/ground_truth/odom", truth_topics)
         self.assertIn("/ground_truth/objects", truth_topics)
         self.assertEqual(ground_truth_violations(subscribers), [])
+        # the mission's evaluator reads ground truth, from the namespace allowed to
+        self.assertIn("/evaluation/mission_evaluator", dict(subscribers).get("/ground_truth/odom", []))
 
 
 if __name__ == "__main__":

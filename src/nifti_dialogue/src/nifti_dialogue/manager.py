@@ -103,9 +103,12 @@ class DialogueManager:
     def on_objects(self, objects):
         """The localized objects (kb.Obj list): a spoken report for each new or corrected object."""
         with self.lock:
+            types = {o.id: o.type for o in objects}
             for report in self.reporter.update(objects, self.kb):
-                self.say(report.text, REPORT)
+                self.say(report.text, REPORT, "%s %s %s" % ("corrected" if report.correction else "found",
+                                                         types.get(report.object_id, "object"), report.object_id))
 
-    def say(self, text, kind):
-        self.history.add(SPEAKER_ROBOT, text, self.clock(), kind=kind)
+    def say(self, text, kind, interpretation=""):
+        """Says it; `interpretation` (history only): for an object report "found TYPE ID" or "corrected TYPE ID"."""
+        self.history.add(SPEAKER_ROBOT, text, self.clock(), kind=kind, interpretation=interpretation)
         self._say(text, kind)

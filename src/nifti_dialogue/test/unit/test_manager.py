@@ -106,6 +106,7 @@ def test_objects_reported_once_when_stable():
         m.on_objects([car])
     reports = [t for k, t in said if k == REPORT]
     assert len(reports) == 1 and "red car" in reports[0]
+    assert [t.interpretation for t in m.history.turns() if t.kind == REPORT] == ["found car car_1"]
 
 
 def test_bad_input_never_raises():

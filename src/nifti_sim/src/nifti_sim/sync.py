@@ -88,7 +88,7 @@ class Barrier:
             self._forget_consumed()
         return waiting, dropped
 
-    def waits_for_a_scan(self, names):
-        """Whether one of these participants consumes scans (a scan might have been lost: send it again)."""
-        return any(name in self.participants and self.participants[name].period == 0
-                   and self.participants[name].product == SCAN for name in names)
+    def awaited_products(self, names):
+        """The products these (waiting) consumers wait for: items of them might have been lost."""
+        return {self.participants[n].product for n in names if n in self.participants
+                and self.participants[n].period == 0}

@@ -221,3 +221,29 @@ def cell_center(world, row, col):
     gy = (rows - 1 - row + 0.5) * world.resolution
     c, s = math.cos(oyaw), math.sin(oyaw)
     return ox + c * gx - s * gy, oy + s * gx + c * gy
+
+
+def occupancy_with_objects(world):
+    """Walls and object boxes as a bool image in the world's pixel grid (row 0 = top): ground truth."""
+    rows, cols = world.occupied.shape
+    ox, oy, oyaw = world.origin
+    ys, xs = np.mgrid[0:rows, 0:cols]
+    gx, gy = (xs + 0.5) * world.resolution, (rows - 1 - ys + 0.5) * world.resolution
+    px = ox + math.cos(oyaw) * gx - math.sin(oyaw) * gy
+    py = oy + math.sin(oyaw) * gx + math.cos(oyaw) * gy
+    occupied = world.occupied.copy()
+    for obj in world.objects:
+        length, width, _ = obj.dimensions
+        c, s = math.cos(obj.yaw), math.sin(obj.yaw)
+        lx, ly = c * (px - obj.x) + s * (py - obj.y), -s * (px - obj.x) + c * (py - obj.y)
+        occupied |= (np.abs(lx) <= length / 2) & (np.abs(ly) <= width / 2)
+    return occupied
+
+
+def reachable_free_area(world):
+    """m^2 of free cells (objects count as obstacles) connected to the robot's start: what exploring can map."""
+    from scipy import ndimage
+
+    labels, _ = ndimage.label(~occupancy_with_objects(world))
+    row, col = world.world_to_cell(*world.robot_start[:2])
+    return float(np.count_nonzero(labels == labels[row, col])) * world.resolution ** 2

@@ -24,7 +24,7 @@ def test_scan_participant_holds_the_step_after_an_unprocessed_scan():
     assert b.blocking(0.08, 0.0) == ([], [])
     b.scan_published(0.1)
     assert b.blocking(0.1, 0.0) == (["slam"], [])   # scan 0.1 published: wait for its processing
-    assert b.waits_for_a_scan(["slam"]) and not b.waits_for_a_scan(["nav"])
+    assert b.awaited_products(["slam"]) == {"scan"} and b.awaited_products(["nav"]) == set()
     b.ack("slam", 0.1, 0.0)
     assert b.blocking(0.1, 0.0) == ([], []) and b.scans == []
 
@@ -54,7 +54,7 @@ def test_a_product_announced_by_a_participant_holds_the_step_until_its_consumers
     b.published("map", 2.0)                              # SLAM's map of that scan, announced before its ack
     b.ack("slam", 2.0, 0.0)
     assert b.blocking(2.0, 0.0) == (["nav/map"], [])     # the scan is done, the map not yet taken
-    assert not b.waits_for_a_scan(["nav/map"])           # no scan to send again for a map consumer
+    assert b.awaited_products(["nav/map"]) == {"map"}     # no scan to send again for a map consumer
     b.ack("nav/map", 2.0, 0.0, product="map")
     assert b.blocking(2.0, 0.0) == ([], []) and b.pending == {"scan": [], "map": []}
 
