@@ -117,7 +117,7 @@ class NavNode:
         self.max_input_age = float(p("max_input_age", 0.5))
         self.sync_pub, self.tf_wait = None, rospy.Duration(0.2)
         if bool(rospy.get_param("~sync", rospy.get_param("/sim_sync/enabled", False))):
-            self.sync_pub = rospy.Publisher("/sim_sync/ack", SyncAck, queue_size=10, latch=True)
+            self.sync_pub = rospy.Publisher("/sim_sync/ack", SyncAck, queue_size=200, latch=True)
             self.tf_wait = rospy.Duration(0)  # simulated time stands while this node computes: never wait on it
         self.max_recoveries = int(p("max_recoveries", 2))
         self.frontier_min_size = int(p("frontier_min_size", 5))
@@ -378,13 +378,20 @@ class NavNode:
         with self.command_lock:
             if not self.halted:
                 cmd.linear.x, cmd.angular.z = v, w
-            self.cmd_pub.publish(cmd)
+            self.publish_command(cmd)
+
+    def publish_command(self, cmd):
+        """cmd_vel; in synchronous mode announced, so that the simulator steps on only once it has it."""
+        self.cmd_pub.publish(cmd)
+        if self.sync_pub is not None:
+            self.sync_pub.publish(SyncAck(participant=rospy.get_name(), stamp=rospy.Time.now(), product="cmd_vel",
+                                          published=True))
 
     def halt(self):
         """Preempt callback: a zero command now, and only zero commands until the next goal is claimed."""
         with self.command_lock:
             self.halted = True
-            self.cmd_pub.publish(Twist())
+            self.publish_command(Twist())
 
     def on_halt(self, _msg):
         self.halt()

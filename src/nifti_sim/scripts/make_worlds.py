@@ -150,6 +150,38 @@ def large_yard():
     return p, (4.0, 52.0, 0.0), objects
 
 
+def container_yard():
+    """A 50 x 40 m open container yard: scattered cars and containers, two 20 m dead-end lanes between stacks
+    in the north, a 1.0 m slot between two stacks in the middle (the wide way goes round them), a fenced
+    compound in the south-east entered through one gate."""
+    t = 0.3
+    p = Plan(50.0, 40.0)
+    p.border(t)
+    # North: three stack rows along x with 3.5 m lanes between them, closed at their east end.
+    for y in (27.0, 32.5):
+        p.box(12.0, y, 34.0, y + 2.0)
+    p.box(12.0, 37.0, 34.0, 38.5)
+    p.box(34.0, 27.0, 35.0, 38.5)
+    # Middle: two stacks with a 1.0 m slot between them.
+    p.box(16.0, 16.0, 24.0, 19.0)
+    p.box(25.0, 16.0, 33.0, 19.0)
+    # South-east: a fenced compound with one 3 m gate in its west fence.
+    p.hwall(14.0, 38.0, 49.7, t)
+    p.vwall(38.0, 0.3, 14.0, t, doors=[(7.0, 3.0)])
+    # Scattered single stacks in the open south-west.
+    for x, y in ((6.0, 6.0), (20.0, 4.0), (28.0, 9.0)):
+        p.box(x, y, x + 6.0, y + 2.4)
+    objects = [
+        ("car_1", "car", 8.0, 20.0, 0.0, "red"),
+        ("car_2", "car", 30.0, 30.75, 0.0, "blue"),
+        ("car_3", "car", 44.0, 7.0, 1.57, "white"),
+        ("car_4", "car", 42.0, 24.0, -0.6, "yellow"),
+        ("container_1", "container", 22.0, 12.5, 0.0, "green"),
+        ("container_2", "container", 45.0, 33.0, 1.57, "orange"),
+    ]
+    return p, (3.0, 30.0, 0.0), objects
+
+
 def one_car_yard():
     """A 20 x 12 m walled yard, a wall closing off a bay in its south-west, one car with its rear to the start:
     the mission rostest's world."""
@@ -161,7 +193,7 @@ def one_car_yard():
     return p, (2.5, 8.0, 0.0), objects
 
 
-WORLDS = {"tunnel_accident": tunnel_accident, "office_rescue": office_rescue}
+WORLDS = {"tunnel_accident": tunnel_accident, "office_rescue": office_rescue, "container_yard": container_yard}
 GENERATED = {"large_yard": large_yard, "one_car_yard": one_car_yard}
 
 

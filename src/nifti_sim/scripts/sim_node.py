@@ -84,15 +84,19 @@ class SimNode:
         self.truth_map_pub = rospy.Publisher("ground_truth/map", OccupancyGrid, queue_size=1, latch=True)
         self.tf = tf2_ros.TransformBroadcaster()
         self.static_tf = tf2_ros.StaticTransformBroadcaster()
-        rospy.Subscriber("cmd_vel", Twist, self.on_cmd_vel, queue_size=1)
-        # Synchronous mode (rate 0): participants ack on /sim_sync/ack (README, "Synchronous stepping").
+        # Synchronous mode (rate 0): participants ack on /sim_sync/ack (README, "Synchronous stepping"); the
+        # simulator itself consumes the commands nav announces, so that each step uses the command of its cycle.
         self.barrier = Barrier(positive("sync_timeout", 5.0))
+        self.command_consumer = rospy.get_name() + "/cmd_vel"
+        if self.rate == 0:
+            self.barrier.ack(self.command_consumer, 0.0, 0.0, product="cmd_vel", counted=True)
+        rospy.Subscriber("cmd_vel", Twist, self.on_cmd_vel, queue_size=20)
         self.sync_expect = [n for n in str(rospy.get_param("~sync_expect", "")).replace(",", " ").split() if n]
         self.sync_startup_timeout = positive("sync_startup_timeout", 120.0)
         self._clock_sent = -math.inf
         self.last_scan = self.last_image = None
         if self.rate == 0:
-            rospy.Subscriber("/sim_sync/ack", SyncAck, self.on_sync_ack, queue_size=100)
+            rospy.Subscriber("/sim_sync/ack", SyncAck, self.on_sync_ack, queue_size=1000)
         self._last_bad_command = -math.inf
         rospy.loginfo("nifti_sim: world '%s' (%s), %.0f x %.0f m, %d objects, rate %s", self.world.name,
                       self.world.path, *self.world.size_m, len(self.world.objects),
@@ -102,6 +106,11 @@ class SimNode:
     def on_cmd_vel(self, msg):
         with self.lock:
             accepted = self.sim.set_command(msg.linear.x, msg.angular.z)
+            if self.rate == 0:
+                if self.command_consumer in self.barrier.participants:
+                    self.barrier.took_one(self.command_consumer)
+                else:  # dropped after a timeout: take part again from the next command announced
+                    self.barrier.ack(self.command_consumer, 0.0, 0.0, product="cmd_vel", counted=True)
         if not accepted and time.monotonic() - self._last_bad_command > 2.0:
             self._last_bad_command = time.monotonic()
             rospy.logwarn("nifti_sim: ignoring cmd_vel with non-finite velocity (linear.x=%r, angular.z=%r)",

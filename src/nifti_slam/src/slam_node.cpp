@@ -63,7 +63,7 @@ class SlamNode {
     private_nh_.param("sync", sync, sync);
     if (sync) {
       tf_timeout_ = 0.0;  // simulated time stands while a scan is processed: wait on the wall clock instead
-      sync_pub_ = nh_.advertise<nifti_msgs::SyncAck>("/sim_sync/ack", 10, true);
+      sync_pub_ = nh_.advertise<nifti_msgs::SyncAck>("/sim_sync/ack", 200, true);
       ackScan(ros::Time(0));
     }
 

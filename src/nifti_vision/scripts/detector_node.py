@@ -62,7 +62,7 @@ class DetectorNode:
         self.tf_timeout = rospy.Duration(float(p("~tf_timeout", 0.3)))
         self.sync_pub = None
         if bool(p("~sync", p("/sim_sync/enabled", False))):
-            self.sync_pub = rospy.Publisher("/sim_sync/ack", SyncAck, queue_size=10, latch=True)
+            self.sync_pub = rospy.Publisher("/sim_sync/ack", SyncAck, queue_size=200, latch=True)
             self.tf_timeout = rospy.Duration(0)  # simulated time stands while a frame is owed: never wait on it
         self.seed_threshold = float(p("~seed_threshold", 1.0))
         self.max_instances = int(p("~max_instances", 4))

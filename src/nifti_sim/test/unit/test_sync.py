@@ -75,3 +75,22 @@ def test_products_without_consumers_are_not_kept_and_a_dropped_consumer_releases
     b.published("map", 2.0)
     assert b.blocking(2.0, 10.0) == (["nav/map"], [])
     assert b.blocking(2.0, 11.5) == ([], ["nav/map"]) and b.pending["map"] == []
+
+
+def test_unstamped_items_are_counted_whichever_arrives_first():
+    b = Barrier()
+    b.ack("sim/cmd_vel", 0.0, 0.0, product="cmd_vel", counted=True)
+    b.ack("nav", 0.1, 0.1)
+    b.published("cmd_vel", 0.1)                           # nav's commands of its cycle at 0.1, announced
+    b.published("cmd_vel", 0.1)                           # (two in one cycle: a stop, then a command)
+    b.ack("nav", 0.2, 0.1)
+    assert b.blocking(0.1, 0.0) == (["sim/cmd_vel"], [])  # the commands themselves have not arrived
+    b.took_one("sim/cmd_vel")
+    assert b.blocking(0.1, 0.0) == (["sim/cmd_vel"], [])  # one still on its way
+    b.took_one("sim/cmd_vel")
+    assert b.blocking(0.1, 0.0) == ([], [])
+    b.took_one("sim/cmd_vel")                             # the next command arrives before its announcement
+    b.published("cmd_vel", 0.2)
+    assert b.blocking(0.2, 0.0) == (["nav"], [])          # only nav's horizon holds now
+    assert b.participants["sim/cmd_vel"].credit == 0 and b.pending["cmd_vel"] == []
+    b.took_one("nobody")                                  # not a participant: ignored

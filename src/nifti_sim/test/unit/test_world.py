@@ -1,6 +1,7 @@
 import pytest
 
-from nifti_sim.world import OBJECT_DIMENSIONS, WorldError, load_world, resolve_world, shipped_worlds
+from nifti_sim.world import (OBJECT_DIMENSIONS, WorldError, load_world, occupancy_with_objects, reachable_free_area,
+                             resolve_world, shipped_worlds)
 
 
 def test_loads_a_valid_world(make_world):
@@ -54,3 +55,12 @@ def test_shipped_worlds_meet_the_scenario():
     assert classes.count("car") >= 4 and classes.count("container") >= 2
     office = load_world("office_rescue")
     assert len(office.objects) >= 2
+
+
+def test_ground_truth_occupancy_holds_the_objects_and_the_reachable_area_leaves_them_out(make_world):
+    world = load_world(make_world())
+    occupied = occupancy_with_objects(world)
+    row, col = world.world_to_cell(10.0, 5.0)
+    assert occupied[row, col] and not world.occupied[row, col]        # the car, not a wall
+    free_cells = 380 * 180 - 86 * 36                                   # inside the walls, less the 4.3 x 1.8 m car
+    assert reachable_free_area(world) == pytest.approx(free_cells * 0.05 ** 2, rel=0.01)
