@@ -18,7 +18,8 @@ laser check of the arc ahead: the simulated robot's 0.35 m plus 5 cm for its uns
 ~max_angular 1.0 rad/s, ~max_linear_accel 0.5 m/s^2, ~max_angular_accel 1.5 rad/s^2, ~lookahead 0.6 m,
 ~goal_tolerance 0.25 m, ~default_timeout 120 s, ~replan_period 2.0 s, ~blocked_horizon 1.0 s (capped at the
 path length left, but never shorter than the stopping distance plus ~control_latency 0.3 s of travel; a block
-within twice the goal tolerance of the goal ends the drive there), ~max_recoveries 2, ~recovery_back_off
+within twice the goal tolerance of the goal ends the drive there), ~max_recoveries 2 (per drive; and in explore,
+before it gives up when frontiers are left but none is reachable from where the robot stands), ~recovery_back_off
 0.3 m (a recovery first backs off this far when an obstacle is within 0.15 m of the footprint and the way back
 is clear), ~frontier_min_size 5 cells, ~frontier_timeout 90 s, ~node_goal_radius 2.0 m (GotoNode drives to the
 free point nearest the node's centroid within this),
@@ -777,6 +778,7 @@ class NavNode:
         # visited: cells (world points) of frontiers reached without new area, never chosen again
         blacklist, unreachable, path_length, last = [], {}, [0.0], [self.robot_pose()]
         visited = np.zeros((0, 2))
+        escapes = 0  # recoveries since the last frontier reached, when no frontier was reachable from here
 
         def explored_area(costmap):
             return float(np.count_nonzero(costmap.free)) * costmap.resolution ** 2
@@ -826,6 +828,14 @@ class NavNode:
             if choice is None and any(math.isfinite(entry[3]) for entry in blacklist):
                 blacklist = [entry for entry in blacklist if not math.isfinite(entry[3])]  # retry them now
                 continue
+            if choice is None and skipped.get("unreachable") and escapes < self.max_recoveries:
+                # Frontiers the map shows but no path to them: the robot may have wedged itself where its
+                # inflated footprint closes every way out. Back off and turn, then look again.
+                escapes += 1
+                rospy.loginfo("nav: explore: %d frontiers unreachable from here: recovery %d of %d before giving up",
+                              skipped["unreachable"], escapes, self.max_recoveries)
+                self.recover(server.is_preempt_requested)
+                continue
             if choice is None:
                 return finish(ExploreResult.COMPLETE, "no reachable frontier left (%d frontiers%s; %d blacklisted)"
                               % (len(frontiers), skipped_summary(skipped), len(blacklist)))
@@ -849,6 +859,8 @@ class NavNode:
                 return finish(ExploreResult.PREEMPTED, "preempted")
             costmap = self.current_costmap()
             gained = explored_area(costmap) - area_before
+            if outcome == REACHED:
+                escapes = 0
             if outcome == REACHED and gained < self.frontier_scoring.min_gain:
                 # Driven there in vain: its cells are not a frontier worth a visit, however the map splits them.
                 visited = np.vstack([visited, seen])

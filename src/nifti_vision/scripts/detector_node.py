@@ -118,15 +118,19 @@ class DetectorNode:
             with self.lock:
                 msg, self.latest = self.latest, None
             if msg is None:
-                time.sleep(0.005) if self.sync_pub is not None else rospy.sleep(0.02)
+                if self.sync_pub is not None:
+                    time.sleep(0.005)  # the clock stands until a frame comes: wait on the wall clock
+                else:
+                    rospy.sleep(0.02)
                 continue
-            if msg.header.stamp - self.last_processed >= self.period:
-                self.last_processed = msg.header.stamp
-                try:
+            try:
+                if msg.header.stamp - self.last_processed >= self.period:
+                    self.last_processed = msg.header.stamp
                     self.process(msg)
-                except ValueError as error:
-                    rospy.logwarn_throttle(10, "vision: frame skipped: %s", error)
-            self.ack_image(msg.header.stamp)
+            except ValueError as error:
+                rospy.logwarn_throttle(10, "vision: frame skipped: %s", error)
+            finally:
+                self.ack_image(msg.header.stamp)
 
     def ack_image(self, stamp):
         """Synchronous mode: the frame stamped `stamp` is done (processed, or left out by ~rate)."""
