@@ -33,7 +33,7 @@ from nav_msgs.msg import OccupancyGrid, Odometry
 from rospy.numpy_msg import numpy_msg
 from std_msgs.msg import Bool
 
-from nifti_mission.figures import FoundObject, TrueObject
+from nifti_mission.figures import FoundObject, TrueObject, report_figures
 from nifti_mission.report import MissionRecord, write_report
 from nifti_mission.summary import summary_line
 from nifti_msgs.msg import (Collision, DialogueHistory, DialogueTurn, LocalizedObjectArray, Plan, RegionLabelMap,
@@ -186,8 +186,7 @@ class MissionEvaluator:
             if self.duration > 0 and t >= self.duration:
                 reason = "the duration (%.0f s) ran out before the operator script was done" % self.duration
                 break
-            time.sleep(self.pose_period / 4.0)
-            rospy.sleep(max(0.0, self.pose_period - (self.now() - t)))
+            rospy.sleep(self.pose_period)
         self.finish(done_at is not None and reason.startswith("the operator"), reason,
                     time.monotonic() - wall_start)
 
@@ -201,12 +200,11 @@ class MissionEvaluator:
             if script_done and not r.completed:
                 reason += "; the last plan (%s) %s" % (last["task"], last["status"]) if last else "; no plan ran"
             r.end_reason = reason
-            r.objects_found = list(self.found.values())
-            reported = {i.split()[2] for (_, s, _), i in self.dialogue.items()
-                        if s == "robot" and i.startswith("found ") and len(i.split()) == 3}
-            r.objects_found = [o for o in r.objects_found if o.id in reported]  # found = reported to the operator
             r.dialogue = [(stamp - self.start, speaker, text, interp)
                           for (stamp, speaker, text), interp in sorted(self.dialogue.items())]
+            _, _, first_reports = report_figures([(t, i) for t, speaker, _, i in r.dialogue if speaker == "robot"])
+            # found = reported to the operator
+            r.objects_found = [o for o in self.found.values() if o.id in first_reports]
             if self.latest_map is not None:
                 info = self.latest_map.info
                 r.map_grid = np.asarray(self.latest_map.data, dtype=np.int8).reshape(info.height, info.width)

@@ -89,7 +89,7 @@ class SimNode:
         self.barrier = Barrier(positive("sync_timeout", 5.0))
         self.command_consumer = rospy.get_name() + "/cmd_vel"
         if self.rate == 0:
-            self.barrier.ack(self.command_consumer, 0.0, 0.0, product="cmd_vel", counted=True)
+            self.consume_commands()
         rospy.Subscriber("cmd_vel", Twist, self.on_cmd_vel, queue_size=20)
         self.sync_expect = [n for n in str(rospy.get_param("~sync_expect", "")).replace(",", " ").split() if n]
         self.sync_startup_timeout = positive("sync_startup_timeout", 120.0)
@@ -110,11 +110,15 @@ class SimNode:
                 if self.command_consumer in self.barrier.participants:
                     self.barrier.took_one(self.command_consumer)
                 else:  # dropped after a timeout: take part again from the next command announced
-                    self.barrier.ack(self.command_consumer, 0.0, 0.0, product="cmd_vel", counted=True)
+                    self.consume_commands()
         if not accepted and time.monotonic() - self._last_bad_command > 2.0:
             self._last_bad_command = time.monotonic()
             rospy.logwarn("nifti_sim: ignoring cmd_vel with non-finite velocity (linear.x=%r, angular.z=%r)",
                           msg.linear.x, msg.angular.z)
+
+    def consume_commands(self):
+        """Synchronous mode: join the barrier as the counting consumer of the commands nav announces."""
+        self.barrier.ack(self.command_consumer, 0.0, 0.0, product="cmd_vel", counted=True)
 
     def on_sync_ack(self, msg):
         with self.lock:
