@@ -5,10 +5,11 @@
   <arg name="world" default="tunnel_accident"/>
   <arg name="rate" default="1.0"/>
   <arg name="rviz" default="false"/>
+  <arg name="sync_expect_more" default="" doc="rate 0: more participants the simulator waits for (a bench that holds the clock)"/>
   <include file="$(dirname)/sim_slam.launch">
     <arg name="world" value="$(arg world)"/>
     <arg name="rate" value="$(arg rate)"/>
-    <arg name="sync_expect" value="/nifti_slam /nav"/>
+    <arg name="sync_expect" value="/nifti_slam /nav $(arg sync_expect_more)"/>
   </include>
   <include file="$(dirname)/toposeg.launch"/>
   <include file="$(dirname)/nav.launch"/>

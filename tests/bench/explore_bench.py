@@ -26,6 +26,7 @@ import os
 import re
 import subprocess
 import sys
+import threading
 import time
 from pathlib import Path
 
@@ -34,7 +35,11 @@ import numpy as np
 ROOT = Path(__file__).resolve().parents[2]
 MAKE_WORLDS = ROOT / "src" / "nifti_sim" / "scripts" / "make_worlds.py"
 sys.path.insert(0, str(Path(__file__).resolve().parent))
+from clock_hold import ClockHold  # noqa: E402
 from private_master import free_port, start_launch, stop_launch  # noqa: E402
+
+START_AT = 2.0  # rate 0: the explore goal goes out at this simulated second, the clock held until nav has it
+BENCH_NODE = "/explore_bench"
 
 
 def reachable_free_area(world_name):
@@ -53,7 +58,7 @@ def worker(world_name, rate, budget, out_path):
 
     from nifti_msgs.msg import Collision, ExploreAction, ExploreGoal
 
-    rospy.init_node("explore_bench")
+    rospy.init_node(BENCH_NODE.lstrip("/"))
     samples, path, collisions, latest = [], [], [0], {}
     rospy.Subscriber("/map", OccupancyGrid, lambda m: latest.__setitem__("map", m), queue_size=1, buff_size=1 << 24)
     rospy.Subscriber("/ground_truth/odom", Odometry, lambda m: path.append(
@@ -77,10 +82,18 @@ def worker(world_name, rate, budget, out_path):
 
     rospy.Subscriber("/diagnostics", DiagnosticArray, on_diagnostics)
     client = actionlib.SimpleActionClient("/nav/explore", ExploreAction)
+    hold = ClockHold(START_AT) if rate == 0 else None
     client.wait_for_server(rospy.Duration(60))
     rospy.wait_for_message("/map", OccupancyGrid, timeout=60)
+    taken = threading.Event()
+    if hold is not None:
+        hold.wait_for_clock()
     start, wall_start = rospy.Time.now(), time.monotonic()
-    client.send_goal(ExploreGoal(time_budget=budget))
+    client.send_goal(ExploreGoal(time_budget=budget), feedback_cb=lambda _f: taken.set())
+    if hold is not None:
+        if not taken.wait(60.0):
+            raise RuntimeError("nav took no explore goal in 60 s")
+        hold.release()
     last_map = None
     while not rospy.is_shutdown() and not client.wait_for_result(rospy.Duration(1.0)):
         grid = latest.get("map")
@@ -117,7 +130,7 @@ def run_world(world_name, rate, budget, workdir):
     env = dict(os.environ, ROS_MASTER_URI="http://127.0.0.1:%d" % port, ROS_HOME=str(workdir / "ros_home"))
     log = open(workdir / ("%s_launch.log" % label), "w")
     launch = start_launch(["-p", str(port), str(ROOT / "launch" / "sim_nav.launch"), "world:=" + world_name,
-                           "rate:=%g" % rate], env, log)
+                           "rate:=%g" % rate, "sync_expect_more:=" + (BENCH_NODE if rate == 0 else "")], env, log)
     out = workdir / ("%s.npz" % label)
     try:
         time.sleep(5.0)

@@ -42,8 +42,10 @@ tried again after this),
 from tf are younger than this; otherwise zero, with the reason in the log),
 ~sync (default: /sim_sync/enabled, set by sim.launch at rate 0): take part in the simulator's synchronous
 mode, acking on /sim_sync/ack the simulated time up to which the simulator may step without a new command,
-and each map and scan it has taken in (as consumers `<name>/map`, `<name>/scan`), so that a control cycle at
-time t acts on the newest map and scan stamped before t in every run;
+and each map, scan and SLAM map -> odom transform it has taken in (as consumers `<name>/map`, `<name>/scan`,
+`<name>/map_to_odom`), so that a control cycle at time t acts on the newest map and scan stamped before t and
+the pose at that scan in every run; a motion starts at the first control period boundary after its goal came;
+~sync_tf_wait 1.0 s (synchronous mode: wall seconds to wait for the transforms of a scan's stamp);
 otherwise control cycles that start more than a period late are counted and warned about every 10 s (the stack
 lags behind the clock),
 ~map_frame map, ~odom_frame odom, ~base_frame base_link.
@@ -91,6 +93,23 @@ def wrap(a):
     return math.atan2(math.sin(a), math.cos(a))
 
 
+class AnnouncingTransformListener(tf2_ros.TransformListener):
+    """A tf listener that calls on_transform(stamp) once each `parent` -> `child` transform is in its buffer
+    (synchronous mode: nav acks SLAM's map -> odom, so that the simulator steps on only once nav can look its
+    pose up at the scan the transform belongs to)."""
+
+    def __init__(self, buffer, parent, child, on_transform):
+        self.parent, self.child, self.on_transform = parent, child, on_transform
+        super().__init__(buffer)
+
+    def callback(self, data):
+        super().callback(data)
+        stamps = [t.header.stamp for t in data.transforms
+                  if t.header.frame_id.lstrip("/") == self.parent and t.child_frame_id.lstrip("/") == self.child]
+        if stamps:
+            self.on_transform(max(stamps))
+
+
 class NavNode:
     def __init__(self):
         p = lambda name, default: rospy.get_param("~" + name, default)  # noqa: E731
@@ -117,9 +136,10 @@ class NavNode:
         self.latency = float(p("control_latency", 0.3))
         self.max_input_age = float(p("max_input_age", 0.5))
         self.sync_pub, self.tf_wait = None, rospy.Duration(0.2)
+        self.sync_tf_wait = float(p("sync_tf_wait", 1.0))
         if bool(rospy.get_param("~sync", rospy.get_param("/sim_sync/enabled", False))):
             self.sync_pub = rospy.Publisher("/sim_sync/ack", SyncAck, queue_size=200, latch=True)
-            self.tf_wait = rospy.Duration(0)  # simulated time stands while this node computes: never wait on it
+            self.tf_wait = rospy.Duration(0)  # simulated time stands while this node computes: wait in wall time
         self.max_recoveries = int(p("max_recoveries", 2))
         self.frontier_min_size = int(p("frontier_min_size", 5))
         self.frontier_timeout = float(p("frontier_timeout", 90.0))
@@ -161,7 +181,8 @@ class NavNode:
         self.last_costmap = None  # the base of the next incremental update, also after self.costmap is dropped
         self.timings = Timings()
         self.tf_buffer = tf2_ros.Buffer()
-        tf2_ros.TransformListener(self.tf_buffer)
+        self.tf_listener = AnnouncingTransformListener(self.tf_buffer, self.map_frame, self.odom_frame,
+                                                       lambda stamp: self.ack_consumed("map_to_odom", stamp))
         self.cmd_pub = rospy.Publisher("cmd_vel", Twist, queue_size=1)
         self.path_pub = rospy.Publisher("~path", Path, queue_size=1, latch=True)
         self.frontier_pub = rospy.Publisher("~frontiers", MarkerArray, queue_size=1, latch=True)
@@ -186,7 +207,7 @@ class NavNode:
         if self.sync_pub is not None:  # join the synchronous barrier; idle cycles ack from a timer
             while rospy.get_time() == 0.0 and not rospy.is_shutdown():
                 time.sleep(0.01)  # the simulator repeats /clock while it waits for us
-            for product in ("map", "scan"):  # consumers from the start (a scan missed is sent again)
+            for product in ("map", "scan", "map_to_odom"):  # consumers from the start
                 self.ack_consumed(product, rospy.Time(0))
             threading.Thread(target=self.idle_acks, daemon=True).start()
         # rviz's "2D Nav Goal" tool: a pose on ~goal becomes a GotoPose goal (replacing the one running).
@@ -299,6 +320,11 @@ class NavNode:
         latest."""
         scan = self.latest(self.scans) if self.sync_pub is not None else None
         at = scan.header.stamp if scan is not None else rospy.Time(0)
+        if scan is not None:  # the scan is in hand; odom -> base_link for it may still be on its way
+            deadline = time.monotonic() + self.sync_tf_wait
+            while (not self.tf_buffer.can_transform(self.map_frame, self.base_frame, at) and
+                   time.monotonic() < deadline and not rospy.is_shutdown()):
+                time.sleep(0.0005)
         try:
             t = self.tf_buffer.lookup_transform(self.map_frame, self.base_frame, at, self.tf_wait)
         except (tf2_ros.LookupException, tf2_ros.ConnectivityException, tf2_ros.ExtrapolationException):
@@ -659,11 +685,20 @@ class NavNode:
         finally:
             self.stop()
 
-    def claim(self, server, result):
-        """Take the motion lock, or abort the goal with a reason when another motion runs."""
+    def claim(self, server, result, taken=None):
+        """Take the motion lock, or abort the goal with a reason when another motion runs. In synchronous
+        mode the motion then starts at the next control period's boundary on the clock, so that a run repeats
+        whenever the goal arrived within that period; taken() is called before that wait (the explore bench
+        holds the clock until nav has taken its goal in)."""
         if self.motion_lock.acquire(blocking=False):
             with self.command_lock:
                 self.halted = False
+            if self.sync_pub is not None:
+                period = 1.0 / self.rate_hz
+                start = rospy.Time.from_sec((math.floor(rospy.get_time() / period + 1e-6) + 1) * period)
+                if taken is not None:
+                    taken()
+                self.sleep_until(start)
             return True
         result.reason = "another motion is running"
         server.set_aborted(result, result.reason)
@@ -765,7 +800,7 @@ class NavNode:
 
     def execute_explore(self, goal):
         server, result = self.servers["explore"], ExploreResult()
-        if not self.claim(server, result):
+        if not self.claim(server, result, taken=lambda: server.publish_feedback(ExploreFeedback())):
             return
         try:
             self.explore(goal, server, result)

@@ -103,7 +103,9 @@ class SlamNode {
       }
       return;
     }
-    sendMapToOdom(stamp + ros::Duration(transform_tolerance_));  // every scan's tf before its ack
+    // Every scan's tf before its ack, announced: its consumers (nav) take it in before the simulator steps on.
+    const ros::Time tf_stamp = stamp + ros::Duration(transform_tolerance_);
+    if (sendMapToOdom(tf_stamp)) announce("map_to_odom", tf_stamp);
     nifti_msgs::SyncAck ack;
     ack.participant = ros::this_node::getName();
     ack.stamp = stamp;
@@ -225,11 +227,12 @@ class SlamNode {
     sendMapToOdom(ros::Time::now() + ros::Duration(transform_tolerance_));
   }
 
-  void sendMapToOdom(const ros::Time& stamp) {
+  // Whether a transform went out (none before the filter's first estimate).
+  bool sendMapToOdom(const ros::Time& stamp) {
     geometry_msgs::TransformStamped t;
     {
       std::lock_guard<std::mutex> lock(transform_mutex_);
-      if (!have_transform_) return;
+      if (!have_transform_) return false;
       t.transform.translation.x = map_to_odom_.x;
       t.transform.translation.y = map_to_odom_.y;
       t.transform.rotation = yawQuaternion(map_to_odom_.yaw);
@@ -238,6 +241,17 @@ class SlamNode {
     t.header.frame_id = map_frame_;
     t.child_frame_id = odom_frame_;
     tf_broadcaster_.sendTransform(t);
+    return true;
+  }
+
+  // Synchronous mode: an item of `product` stamped `stamp` was published; the simulator waits for its consumers.
+  void announce(const std::string& product, const ros::Time& stamp) {
+    nifti_msgs::SyncAck announcement;
+    announcement.participant = ros::this_node::getName();
+    announcement.stamp = stamp;
+    announcement.product = product;
+    announcement.published = true;
+    sync_pub_.publish(announcement);
   }
 
   void publishPose(const ros::Time& stamp) {
@@ -290,14 +304,7 @@ class SlamNode {
     map_pub_.publish(msg);
     metadata_pub_.publish(msg.info);
     last_map_publish_ = stamp;
-    if (sync_pub_) {  // before this scan's ack: the simulator then waits for the map's consumers too
-      nifti_msgs::SyncAck announcement;
-      announcement.participant = ros::this_node::getName();
-      announcement.stamp = stamp;
-      announcement.product = "map";
-      announcement.published = true;
-      sync_pub_.publish(announcement);
-    }
+    if (sync_pub_) announce("map", stamp);  // before this scan's ack: the simulator waits for the map's consumers
   }
 
   bool onSaveMap(nifti_msgs::SaveMap::Request& req, nifti_msgs::SaveMap::Response& res) {
