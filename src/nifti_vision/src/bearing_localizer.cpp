@@ -534,4 +534,28 @@ int refineWithMap(const OccupancyView& map, const std::vector<Detection>& detect
   return hits;
 }
 
+MapSupport checkOnMap(const OccupancyView& map, const Eigen::Vector2d& centre, const MapCheckOptions& o) {
+  if (map.data == nullptr || map.width <= 0 || map.height <= 0 || !(map.resolution > 0.0)) return MapSupport::kUnseen;
+  const int reach = static_cast<int>(std::ceil(std::max(o.centre_radius, o.outline_radius) / map.resolution));
+  const int cc = static_cast<int>(std::floor((centre.x() - map.origin_x) / map.resolution));
+  const int cr = static_cast<int>(std::floor((centre.y() - map.origin_y) / map.resolution));
+  int inner = 0, inner_free = 0;
+  bool outline = false;
+  for (int r = cr - reach; r <= cr + reach; ++r) {
+    for (int c = cc - reach; c <= cc + reach; ++c) {
+      const Eigen::Vector2d q(map.origin_x + (c + 0.5) * map.resolution, map.origin_y + (r + 0.5) * map.resolution);
+      const double distance = (q - centre).norm();
+      const bool inside = r >= 0 && c >= 0 && r < map.height && c < map.width;
+      const int value = inside ? map.data[static_cast<std::size_t>(r) * map.width + c] : -1;
+      if (distance <= o.centre_radius) {
+        ++inner;  // cells off the map count as unknown
+        if (value >= 0 && value <= map.free_threshold) ++inner_free;
+      }
+      if (distance <= o.outline_radius && value >= map.occupied_threshold) outline = true;
+    }
+  }
+  if (inner > 0 && inner_free > o.max_free_fraction * inner) return MapSupport::kRefuted;
+  return outline ? MapSupport::kConsistent : MapSupport::kUnseen;
+}
+
 }  // namespace nifti_vision

@@ -26,6 +26,12 @@
 //   ~default_box_size 1.0         m, cube for other labels
 //   ~fit_to_map true              sided objects: depth and face direction from the laser `map` (refineWithMap)
 //   ~map_depth_window 3.0         m, the face is searched this far before and beyond the triangulated range
+//   ~map_check true               objects of ~box_sizes are accepted only where the laser `map` allows them
+//                                 (checkOnMap): refuted where more than ~map_check_max_free 0.5 of the cells
+//                                 within ~map_check_radius 0.6 m of the centre are known free (rays that met
+//                                 where the laser sees through), held back while no occupied cell lies within
+//                                 ~map_check_outline 2.5 m (not mapped yet); their detections stay in the buffer
+//                                 (without a map yet, every object is accepted)
 #include <diagnostic_msgs/KeyValue.h>
 #include <nifti_msgs/BearingDetectionArray.h>
 #include <nav_msgs/OccupancyGrid.h>
@@ -156,7 +162,11 @@ class LocalizerNodelet : public nodelet::Nodelet {
     sub_ = nh.subscribe("bearing_detections", 10, &LocalizerNodelet::onDetections, this);
     pnh.param("fit_to_map", fit_to_map_, true);
     pnh.param("map_depth_window", map_refine_.depth_window, map_refine_.depth_window);
-    if (fit_to_map_) map_sub_ = nh.subscribe("map", 1, &LocalizerNodelet::onMap, this);
+    pnh.param("map_check", map_check_, true);
+    pnh.param("map_check_radius", map_check_options_.centre_radius, map_check_options_.centre_radius);
+    pnh.param("map_check_max_free", map_check_options_.max_free_fraction, map_check_options_.max_free_fraction);
+    pnh.param("map_check_outline", map_check_options_.outline_radius, map_check_options_.outline_radius);
+    if (fit_to_map_ || map_check_) map_sub_ = nh.subscribe("map", 1, &LocalizerNodelet::onMap, this);
     publish();  // latched empty list until the first objects
     if (rate > 0.0) timer_ = nh.createTimer(ros::Duration(1.0 / rate), &LocalizerNodelet::onTimer, this);
     NODELET_INFO("localizer: d_min %d, %d iterations, %.3f rad, frame %s, buffer %d, %.2f Hz / every %d",
@@ -220,24 +230,41 @@ class LocalizerNodelet : public nodelet::Nodelet {
     const std::vector<Detection> dets(buffer_.begin(), buffer_.end());
     LocalizeResult result = localizer_->localize(dets);
     if (result.objects.empty()) return;
+    OccupancyView view;
+    if (grid_) {
+      view.data = grid_->data.data();
+      view.width = static_cast<int>(grid_->info.width);
+      view.height = static_cast<int>(grid_->info.height);
+      view.resolution = grid_->info.resolution;
+      view.origin_x = grid_->info.origin.position.x;
+      view.origin_y = grid_->info.origin.position.y;
+    }
+    std::vector<LocalizedObject> accepted;
+    std::vector<bool> kept(dets.size(), false);  // detections that stay in the buffer
+    for (std::size_t k : result.unused) kept[k] = true;
     for (LocalizedObject& obj : result.objects) {  // sided rays meet on the face seen: move to the centre
       const auto size = box_sizes_.find(obj.label);
-      if (size == box_sizes_.end()) continue;
-      if (grid_) {  // depth and the face's direction from the laser map
-        OccupancyView view;
-        view.data = grid_->data.data();
-        view.width = static_cast<int>(grid_->info.width);
-        view.height = static_cast<int>(grid_->info.height);
-        view.resolution = grid_->info.resolution;
-        view.origin_x = grid_->info.origin.position.x;
-        view.origin_y = grid_->info.origin.position.y;
-        refineWithMap(view, dets, map_refine_, &obj);
+      if (size != box_sizes_.end()) {
+        if (grid_ && fit_to_map_) refineWithMap(view, dets, map_refine_, &obj);  // depth, face direction
+        obj.position = faceToCentre(obj, size->second[0], size->second[1]);
+        const MapSupport support = map_check_ && grid_ ? checkOnMap(view, obj.position.head<2>(), map_check_options_)
+                                                       : MapSupport::kConsistent;
+        if (support != MapSupport::kConsistent) {
+          NODELET_INFO_THROTTLE(5.0, "localizer: a %s at (%.1f, %.1f) from %zu detections %s", obj.label.c_str(),
+                                obj.position.x(), obj.position.y(), obj.support.size(),
+                                support == MapSupport::kRefuted ? "refuted: the laser map shows free space there"
+                                                                : "held back: the laser has not mapped the place yet");
+          for (std::size_t k : obj.support) kept[k] = true;
+          continue;
+        }
       }
-      obj.position = faceToCentre(obj, size->second[0], size->second[1]);
+      accepted.push_back(obj);
     }
-    map_->update(result.objects);
+    if (accepted.empty()) return;
+    map_->update(accepted);
     std::deque<Detection> rest;
-    for (std::size_t k : result.unused) rest.push_back(dets[k]);
+    for (std::size_t k = 0; k < dets.size(); ++k)
+      if (kept[k]) rest.push_back(dets[k]);
     buffer_.swap(rest);
     NODELET_DEBUG("localizer: %zu objects from %zu detections, %zu left", result.objects.size(), dets.size(),
                   buffer_.size());
@@ -317,8 +344,9 @@ class LocalizerNodelet : public nodelet::Nodelet {
   ros::Publisher objects_pub_, markers_pub_;
   ros::Subscriber sub_, map_sub_;
   nav_msgs::OccupancyGrid::ConstPtr grid_;
-  bool fit_to_map_ = true;
+  bool fit_to_map_ = true, map_check_ = true;
   MapRefineOptions map_refine_;
+  MapCheckOptions map_check_options_;
   ros::Timer timer_;
 };
 

@@ -142,6 +142,20 @@ struct MapRefineOptions {
 int refineWithMap(const OccupancyView& map, const std::vector<Detection>& detections, const MapRefineOptions& options,
                   LocalizedObject* object);
 
+// Whether the laser map allows an object centred at `centre` (x, y). Refuted when more than
+// max_free_fraction of the cells within centre_radius are known free: the laser has seen through the place, so
+// the rays met where nothing stands (rays that all pass one doorway on their way to an object beyond it, or
+// a robot driving straight at an object: its rays fix no depth). A real object's inside stays unknown or
+// occupied: the laser stops at its faces. Unseen when no occupied cell lies within outline_radius (the laser has
+// not mapped the place yet: decide later). Otherwise consistent.
+enum class MapSupport { kConsistent, kRefuted, kUnseen };
+struct MapCheckOptions {
+  double centre_radius = 0.6;      // m; below the half width of the objects checked (a car: 0.9 m)
+  double max_free_fraction = 0.5;  // of the cells within centre_radius
+  double outline_radius = 2.5;     // m; about the half length of the objects checked, plus their error
+};
+MapSupport checkOnMap(const OccupancyView& map, const Eigen::Vector2d& centre, const MapCheckOptions& options);
+
 struct LocalizeResult {
   std::vector<LocalizedObject> objects;  // in acceptance order (per label, sorted labels)
   std::vector<std::size_t> unused;       // valid detections not used by any object, ascending

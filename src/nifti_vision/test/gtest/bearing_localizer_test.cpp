@@ -13,6 +13,9 @@
 
 #include "nifti_vision/bearing_localizer.h"
 
+using nifti_vision::checkOnMap;
+using nifti_vision::MapCheckOptions;
+using nifti_vision::MapSupport;
 using nifti_vision::faceToCentre;
 using nifti_vision::MapRefineOptions;
 using nifti_vision::refineWithMap;
@@ -422,6 +425,42 @@ TEST(RefineWithMap, DepthAndFaceDirectionFromTheLaserMap) {
   view.data = grid.data();
   same.yaw_known = false;
   EXPECT_EQ(refineWithMap(view, dets, MapRefineOptions(), &same), 0);
+}
+
+TEST(CheckOnMap, PhantomsInSpaceTheLaserSawThroughAreRefuted) {
+  // A 20 x 10 m map, 0.05 m cells, unknown; a corridor (y 4..6) mapped free, walled at y 4 and 6 except a 1 m
+  // doorway at x 10 in the upper wall; a room beyond it (x from 8) with a car's outline (4.2 x 1.8 m, centre
+  // (16, 8)), seen from the doorway: its faces occupied, its inside unknown, the room around it free.
+  const double res = 0.05;
+  const int w = 400, h = 200;
+  std::vector<std::int8_t> grid(static_cast<std::size_t>(w) * h, -1);
+  auto cell = [&](double x, double y) -> std::int8_t& {
+    return grid[static_cast<std::size_t>(y / res) * w + static_cast<std::size_t>(x / res)];
+  };
+  for (double x = 0.0; x < 20.0; x += res) {
+    for (double y = 4.0; y <= 6.0; y += res) cell(x, y) = 0;
+    cell(x, 4.0) = 100;
+    if (std::abs(x - 10.0) > 0.5) cell(x, 6.0) = 100;
+  }
+  for (double x = 8.0; x < 20.0; x += res)
+    for (double y = 6.05; y < 9.95; y += res) cell(x, y) = 0;
+  for (double x = 13.9; x <= 18.1; x += res)
+    for (double y = 7.1; y <= 8.9; y += res)
+      cell(x, y) = (x < 13.95 || x > 18.05 || y < 7.15 || y > 8.85) ? 100 : -1;
+  OccupancyView view;
+  view.data = grid.data();
+  view.width = w;
+  view.height = h;
+  view.resolution = res;
+  const MapCheckOptions options;
+  EXPECT_EQ(checkOnMap(view, {16.0, 8.0}, options), MapSupport::kConsistent);   // the car
+  EXPECT_EQ(checkOnMap(view, {16.3, 7.8}, options), MapSupport::kConsistent);   // 0.36 m off
+  EXPECT_EQ(checkOnMap(view, {10.0, 6.0}, options), MapSupport::kRefuted);      // in the doorway
+  EXPECT_EQ(checkOnMap(view, {6.0, 5.0}, options), MapSupport::kRefuted);       // in the corridor
+  EXPECT_EQ(checkOnMap(view, {12.5, 6.0}, options), MapSupport::kRefuted);      // on the wall to the room
+  EXPECT_EQ(checkOnMap(view, {4.0, 9.0}, options), MapSupport::kUnseen);        // not mapped yet
+  OccupancyView empty;
+  EXPECT_EQ(checkOnMap(empty, {16.0, 8.0}, options), MapSupport::kUnseen);
 }
 
 TEST(ObjectMap, EstimatesInsideAFootprintJoinIt) {
