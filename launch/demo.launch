@@ -9,6 +9,7 @@
   <arg name="world" default="tunnel_accident"/>
   <arg name="rate" default="1.0"/>
   <arg name="rviz" default="false"/>
+  <arg name="camera_rate" default="5.0" doc="Hz of omnicam frames (vision takes at most 2 Hz of them)"/>
   <arg name="ocu_host" default="127.0.0.1"/>
   <arg name="ocu_port" default="8080"/>
   <arg name="ocu_token" default=""/>
@@ -19,6 +20,7 @@
     <arg name="world" value="$(arg world)"/>
     <arg name="rate" value="$(arg rate)"/>
     <arg name="sync_expect" value="/nifti_slam /nav"/>
+    <arg name="camera_rate" value="$(arg camera_rate)"/>
   </include>
   <include file="$(dirname)/toposeg.launch"/>
   <include file="$(dirname)/nav.launch"/>

@@ -14,6 +14,9 @@
   <arg name="duration" default="0"/>
   <arg name="bag" default="true"/>
   <arg name="rviz" default="false"/>
+  <!-- 2 Hz: the frames vision takes at most; each frame rendered costs the simulator, and at rate 0 every
+       frame is waited for -->
+  <arg name="camera_rate" default="2.0"/>
   <!-- true: the launch ends once the report is written (the evaluator is a required node) -->
   <arg name="end_with_report" default="true"/>
   <arg name="ocu_host" default="127.0.0.1"/>
@@ -24,6 +27,7 @@
     <arg name="world" value="$(arg world)"/>
     <arg name="rate" value="$(arg rate)"/>
     <arg name="rviz" value="$(arg rviz)"/>
+    <arg name="camera_rate" value="$(arg camera_rate)"/>
     <arg name="ocu_host" value="$(arg ocu_host)"/>
     <arg name="ocu_port" value="$(arg ocu_port)"/>
     <arg name="ocu_token" value="$(arg ocu_token)"/>

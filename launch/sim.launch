@@ -6,6 +6,7 @@
   <arg name="rate" default="1.0" doc="real-time factor; 0 = synchronous: as fast as the stack allows"/>
   <arg name="sync_expect" default="" doc="rate 0: participants the simulator waits for before its first step"/>
   <arg name="seed" default="0" doc="seed of odometry, laser and image noise"/>
+  <arg name="camera_rate" default="5.0" doc="Hz of omnicam frames"/>
   <arg name="rviz" default="false"/>
   <arg name="standalone" default="true"
        doc="publish world->odom from ground truth for viewing; set false when SLAM provides map->odom"/>
@@ -18,6 +19,7 @@
     <param name="world" value="$(arg world)"/>
     <param name="rate" value="$(arg rate)"/>
     <param name="seed" value="$(arg seed)"/>
+    <param name="camera_rate" value="$(arg camera_rate)"/>
     <param name="publish_world_tf" value="$(arg standalone)"/>
     <param name="sync_expect" value="$(arg sync_expect)"/>
   </node>

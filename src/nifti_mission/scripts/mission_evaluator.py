@@ -86,7 +86,7 @@ class MissionEvaluator:
         self.tf_buffer = tf2_ros.Buffer()
         tf2_ros.TransformListener(self.tf_buffer)
         rospy.Subscriber("map", numpy_msg(OccupancyGrid), self.on_map, queue_size=1, buff_size=1 << 24)
-        rospy.Subscriber("region_labels", RegionLabelMap, self.keep, "latest_labels", queue_size=1, buff_size=1 << 24)
+        rospy.Subscriber("region_labels", numpy_msg(RegionLabelMap), self.keep, "latest_labels", queue_size=1, buff_size=1 << 24)
         rospy.Subscriber("topological_graph", TopologicalGraph, self.keep, "latest_graph", queue_size=1)
         rospy.Subscriber("localized_objects", LocalizedObjectArray, self.on_objects, queue_size=5)
         rospy.Subscriber("planner/plan", Plan, self.on_plan, queue_size=50)

@@ -27,6 +27,7 @@ import threading
 import actionlib
 import numpy as np
 import rospy
+from rospy.numpy_msg import numpy_msg
 import tf2_ros
 from actionlib_msgs.msg import GoalStatus, GoalStatusArray
 from diagnostic_msgs.msg import KeyValue
@@ -94,7 +95,7 @@ class RobotNode:
         self.regions_sub = rospy.Subscriber("topological_graph", TopologicalGraph, self.on_graph,
                                             callback_args="regions", queue_size=1)
         rospy.Subscriber("localized_objects", LocalizedObjectArray, self.on_objects, queue_size=1)
-        rospy.Subscriber("region_labels", RegionLabelMap, self.on_labels, queue_size=1)
+        rospy.Subscriber("region_labels", numpy_msg(RegionLabelMap), self.on_labels, queue_size=1, buff_size=1 << 24)
         rospy.Subscriber("bearing_detections", BearingDetectionArray, self.on_detections, queue_size=5)
         self.active_client = None  # the navigation action client of the action running now
         self.server = actionlib.SimpleActionServer("planner/execute_action", ExecuteActionAction, self.execute, False)

@@ -30,6 +30,7 @@ import threading
 import actionlib
 import rospkg
 import rospy
+from rospy.numpy_msg import numpy_msg
 from actionlib_msgs.msg import GoalStatus
 from diagnostic_msgs.msg import KeyValue
 
@@ -126,7 +127,7 @@ class ServiceNode:
         self.history_pub = rospy.Publisher("planner/history", PlanHistory, queue_size=1, latch=True)
         rospy.Subscriber("planner/knowledge", KnowledgeSnapshot, self.on_knowledge, queue_size=1)
         self.labels = None
-        rospy.Subscriber("region_labels", RegionLabelMap, self.on_labels, queue_size=1)
+        rospy.Subscriber("region_labels", numpy_msg(RegionLabelMap), self.on_labels, queue_size=1, buff_size=1 << 24)
         rospy.Service("planner/post_task", PostTask, self.post_task)
         rospy.Service("planner/direct", PostTask, self.direct)
         rospy.Service("planner/interrupt", InterruptTask, self.interrupt)

@@ -14,6 +14,7 @@ import time
 
 import numpy as np
 import rospy
+from rospy.numpy_msg import numpy_msg
 from geometry_msgs.msg import Point
 from nav_msgs.msg import OccupancyGrid
 from std_msgs.msg import ColorRGBA
@@ -65,9 +66,10 @@ class ToposegNode:
         self.nodes_seen = False
         self.result = None
         self.graph_pub = rospy.Publisher("topological_graph", TopologicalGraph, queue_size=1, latch=True)
-        self.labels_pub = rospy.Publisher("region_labels", RegionLabelMap, queue_size=1, latch=True)
+        self.labels_pub = rospy.Publisher("region_labels", numpy_msg(RegionLabelMap), queue_size=1, latch=True)
         self.markers_pub = rospy.Publisher("~markers", MarkerArray, queue_size=1, latch=True)
-        rospy.Subscriber("map", OccupancyGrid, self.on_map, queue_size=1, buff_size=1 << 24)
+        # numpy_msg: the cells as arrays, not tuples of ~10^6 Python ints (~40 ms a message each way)
+        rospy.Subscriber("map", numpy_msg(OccupancyGrid), self.on_map, queue_size=1, buff_size=1 << 24)
         rospy.Subscriber("map_nodes", MapNodes, self.on_nodes, queue_size=5)
         rospy.loginfo("toposeg: %.2f m nodes, k_mode %s, re-segment after %.1f m^2 of change",
                       self.params.node_size, self.params.k_mode, self.params.obs_threshold)
@@ -117,7 +119,7 @@ class ToposegNode:
             graph.edges.append(GraphEdge(from_id=e.a, to_id=e.b, distance=e.distance, capacity=e.capacity))
         self.graph_pub.publish(graph)
         labels = RegionLabelMap(header=header, info=grid_msg.info, revision=result.revision)
-        labels.labels = result.labels.astype(np.int32).ravel().tolist()
+        labels.labels = np.ascontiguousarray(result.labels, dtype=np.int32).ravel()
         self.labels_pub.publish(labels)
         self.markers_pub.publish(self.markers(result, grid_msg))
 

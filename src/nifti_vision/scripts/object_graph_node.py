@@ -15,6 +15,7 @@ import math
 
 import numpy as np
 import rospy
+from rospy.numpy_msg import numpy_msg
 from geometry_msgs.msg import Point
 from nav_msgs.msg import OccupancyGrid
 from std_msgs.msg import ColorRGBA
@@ -49,8 +50,9 @@ class ObjectGraphNode:
         self.graph_pub = rospy.Publisher("planner_graph", TopologicalGraph, queue_size=1, latch=True)
         self.marker_pub = rospy.Publisher("planner_graph/markers", MarkerArray, queue_size=1, latch=True)
         rospy.Subscriber("topological_graph", TopologicalGraph, self.on_graph, queue_size=1)
-        rospy.Subscriber("region_labels", RegionLabelMap, self.on_labels, queue_size=1)
-        rospy.Subscriber("map", OccupancyGrid, self.on_map, queue_size=1)
+        # numpy_msg: the cells as arrays, not tuples of ~10^6 Python ints (~40 ms a message)
+        rospy.Subscriber("region_labels", numpy_msg(RegionLabelMap), self.on_labels, queue_size=1, buff_size=1 << 24)
+        rospy.Subscriber("map", numpy_msg(OccupancyGrid), self.on_map, queue_size=1, buff_size=1 << 24)
         rospy.Subscriber("localized_objects", LocalizedObjectArray, self.on_objects, queue_size=1)
 
     def on_graph(self, msg):
