@@ -19,6 +19,7 @@ import rospy
 from std_msgs.msg import Bool
 
 from nifti_dialogue.operator_script import ScriptError, ScriptPlayer, load_script
+from nifti_dialogue.reports import parse_report_interpretation
 from nifti_msgs.msg import DialogueHistory, DialogueTurn, OperatorTurn, RobotTurn
 from nifti_msgs.srv import GetPlannerStatus
 
@@ -55,9 +56,9 @@ class OperatorScriptNode:
                     if turn.text == self.sent_text:
                         self.sent_text, self.sent_seen = None, True
                     continue
-                words = turn.interpretation.split()
-                if turn.kind == RobotTurn.REPORT and len(words) == 3 and words[0] == "found":
-                    self.player.reported(words[1])
+                report = parse_report_interpretation(turn.interpretation)
+                if turn.kind == RobotTurn.REPORT and report is not None and not report[0]:
+                    self.player.reported(report[1])
                 elif turn.kind != RobotTurn.REPORT and self.sent_seen:
                     self.sent_seen = False
                     self.player.answered()

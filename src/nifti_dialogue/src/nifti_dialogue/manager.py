@@ -8,7 +8,7 @@ REPORT, ANSWER, CLARIFICATION, ERROR (nifti_msgs/RobotTurn). `dialogue_node.py` 
 import threading
 
 from .kb import Knowledge
-from .reports import DialogueHistory, ObjectReporter, PlanNarrator, readable_reason
+from .reports import DialogueHistory, ObjectReporter, PlanNarrator, readable_reason, report_interpretation
 from .understanding import Conversation, DialogueParams
 
 __all__ = ["DialogueManager", "REPORT", "ANSWER", "CLARIFICATION", "ERROR", "SPEAKER_OPERATOR", "SPEAKER_ROBOT"]
@@ -105,8 +105,7 @@ class DialogueManager:
         with self.lock:
             types = {o.id: o.type for o in objects}
             for report in self.reporter.update(objects, self.kb):
-                self.say(report.text, REPORT, "%s %s %s" % ("corrected" if report.correction else "found",
-                                                         types.get(report.object_id, "object"), report.object_id))
+                self.say(report.text, REPORT, report_interpretation(report, types.get(report.object_id, "object")))
 
     def say(self, text, kind, interpretation=""):
         """Says it; `interpretation` (history only): for an object report "found TYPE ID" or "corrected TYPE ID"."""

@@ -16,7 +16,7 @@ from .describe import compass, location_phrase, object_name, object_phrase, plan
     spoken_id
 from .kb import Knowledge, Obj
 
-__all__ = ["Report", "ObjectReporter", "PlanEvent", "PlanNarrator", "readable_reason", "done_sentence", "Turn",
+__all__ = ["Report", "report_interpretation", "parse_report_interpretation", "ObjectReporter", "PlanEvent", "PlanNarrator", "readable_reason", "done_sentence", "Turn",
            "DialogueHistory", "SPEAKER_OPERATOR", "SPEAKER_ROBOT", "PENDING", "RUNNING", "SUCCEEDED", "FAILED",
            "CANCELLED"]
 
@@ -30,6 +30,19 @@ class Report:
     object_id: str
     text: str
     correction: bool = False
+
+
+def report_interpretation(report: Report, object_type: str) -> str:
+    """The history's interpretation of an object report: "found TYPE ID" or "corrected TYPE ID"."""
+    return "%s %s %s" % ("corrected" if report.correction else "found", object_type, report.object_id)
+
+
+def parse_report_interpretation(text: str):
+    """(correction, type, id) of an interpretation report_interpretation wrote, None for any other text."""
+    words = (text or "").split()
+    if len(words) != 3 or words[0] not in ("found", "corrected"):
+        return None
+    return words[0] == "corrected", words[1], words[2]
 
 
 def _as_obj(item) -> Obj:

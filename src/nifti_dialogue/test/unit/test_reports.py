@@ -8,7 +8,7 @@ import pytest
 from nifti_dialogue.kb import Knowledge, Obj, Region, Robot
 from nifti_dialogue.reports import (CANCELLED, FAILED, PENDING, RUNNING, SPEAKER_OPERATOR, SPEAKER_ROBOT, SUCCEEDED,
                                     DialogueHistory, ObjectReporter, PlanNarrator, Report, done_sentence,
-                                    readable_reason)
+                                    parse_report_interpretation, readable_reason, report_interpretation)
 
 REGIONS = [Region(1, 0.0, 0.0), Region(4, 9.0, 2.0), Region(5, 20.0, 2.0)]
 CONTAINER = Obj("container_1", "container", "", 8.0, 2.0)
@@ -331,3 +331,12 @@ def test_dialogue_history_times_turns_with_its_clock():
         history.append(7, "who")
     with pytest.raises(ValueError):
         DialogueHistory(size=0)
+
+
+def test_report_interpretations_read_back():
+    found, corrected = Report("car_2", "I found a car."), Report("car_2", "I was wrong.", correction=True)
+    assert report_interpretation(found, "car") == "found car car_2"
+    assert parse_report_interpretation(report_interpretation(found, "car")) == (False, "car", "car_2")
+    assert parse_report_interpretation(report_interpretation(corrected, "car")) == (True, "car", "car_2")
+    for other in ("", None, "task explore", "found car", "found a red car"):
+        assert parse_report_interpretation(other) is None

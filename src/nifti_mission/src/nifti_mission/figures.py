@@ -10,6 +10,8 @@ from typing import Dict, List, Optional, Sequence, Tuple
 
 import numpy as np
 
+from nifti_dialogue.reports import parse_report_interpretation
+
 __all__ = ["FoundObject", "TrueObject", "ate_series", "coverage_series", "match_objects", "path_length",
            "plan_figures", "report_figures", "time_to_fraction", "to_start_frame"]
 
@@ -99,12 +101,12 @@ def report_figures(robot_turns) -> Tuple[int, int, Dict[str, float]]:
     spoken = repeated = 0
     first, standing = {}, set()
     for t, interpretation in robot_turns:
-        words = interpretation.split()
-        if len(words) != 3 or words[0] not in ("found", "corrected"):
+        report = parse_report_interpretation(interpretation)
+        if report is None:
             continue
         spoken += 1
-        oid = words[2]
-        if words[0] == "found":
+        correction, _, oid = report
+        if not correction:
             repeated += oid in standing
             standing.add(oid)
             first.setdefault(oid, float(t))
