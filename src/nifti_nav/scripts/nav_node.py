@@ -38,14 +38,15 @@ max_linear), ~frontier_gain_range 10 m, ~frontier_turn_cost 1.0 m/rad, ~frontier
 metre of path, turn and offset; one seeing less than the minimum gain is not visited; see
 nifti_nav.frontiers.FrontierScoring), ~unreachable_retry 120 s (explore: a frontier without a path may be
 tried again after this),
-~max_input_age 0.5 s (a command that would move the robot is sent only while the latest scan and the pose
+~command_resolution 1e-4 (m/s and rad/s: commands go out rounded to it, so that floating-point noise of the
+last bit does not make two runs differ), ~max_input_age 0.5 s (a command that would move the robot is sent only while the latest scan and the pose
 from tf are younger than this; otherwise zero, with the reason in the log),
 ~sync (default: /sim_sync/enabled, set by sim.launch at rate 0): take part in the simulator's synchronous
 mode, acking on /sim_sync/ack the simulated time up to which the simulator may step without a new command,
 and each map, scan and SLAM map -> odom transform it has taken in (as consumers `<name>/map`, `<name>/scan`,
 `<name>/map_to_odom`), so that a control cycle at time t acts on the newest map and scan stamped before t and
 the pose at that scan in every run; a motion starts at the first control period boundary after its goal came;
-~sync_tf_wait 1.0 s (synchronous mode: wall seconds to wait for the transforms of a scan's stamp);
+~sync_tf_wait 3.0 s (synchronous mode: wall seconds to wait for the transforms of a scan's stamp);
 otherwise control cycles that start more than a period late are counted and warned about every 10 s (the stack
 lags behind the clock),
 ~map_frame map, ~odom_frame odom, ~base_frame base_link.
@@ -73,7 +74,8 @@ from nifti_msgs.msg import (Collision, ExploreAction, ExploreFeedback, ExploreRe
                             GotoPoseResult, MoveAction,
                             MoveFeedback, MoveGoal, MoveResult, SyncAck, TopologicalGraph)
 from nifti_nav.costmap import CostmapParams, build_costmap, clear_footprint_cells, update_costmap
-from nifti_nav.follower import PurePursuit, back_off_clear, clear_alternative, points_blocked, scan_points
+from nifti_nav.follower import (PurePursuit, back_off_clear, clear_alternative, points_blocked, quantized,
+                                 scan_points)
 from nifti_nav.freshness import CycleLag, Inbox, stale_input
 from nifti_nav.frontiers import (FrontierScoring, choose_frontier, find_frontiers, frontier_open_fraction,
                                  frontier_points, skipped_summary)
@@ -129,6 +131,7 @@ class NavNode:
             raise ValueError("footprint_radius must be in (0, robot_radius], got %r" % self.footprint_radius)
         self.footprint_clearing = float(p("footprint_clearing_radius", self.costmap_params.robot_radius + 0.15))
         self.rate_hz = float(p("control_rate", 10.0))
+        self.command_resolution = float(p("command_resolution", 1e-4))
         self.cycle_lag = CycleLag(1.0 / self.rate_hz)  # free-running simulation: warn when cycles run late
         self.default_timeout = float(p("default_timeout", 120.0))
         self.replan_period = float(p("replan_period", 2.0))
@@ -136,7 +139,7 @@ class NavNode:
         self.latency = float(p("control_latency", 0.3))
         self.max_input_age = float(p("max_input_age", 0.5))
         self.sync_pub, self.tf_wait = None, rospy.Duration(0.2)
-        self.sync_tf_wait = float(p("sync_tf_wait", 1.0))
+        self.sync_tf_wait = float(p("sync_tf_wait", 3.0))
         if bool(rospy.get_param("~sync", rospy.get_param("/sim_sync/enabled", False))):
             self.sync_pub = rospy.Publisher("/sim_sync/ack", SyncAck, queue_size=200, latch=True)
             self.tf_wait = rospy.Duration(0)  # simulated time stands while this node computes: wait in wall time
@@ -183,7 +186,8 @@ class NavNode:
         self.tf_buffer = tf2_ros.Buffer()
         self.tf_listener = AnnouncingTransformListener(self.tf_buffer, self.map_frame, self.odom_frame,
                                                        lambda stamp: self.ack_consumed("map_to_odom", stamp))
-        self.cmd_pub = rospy.Publisher("cmd_vel", Twist, queue_size=1)
+        # A queue, not 1: at rate 0 the simulator counts every command announced (a dropped one stalls it).
+        self.cmd_pub = rospy.Publisher("cmd_vel", Twist, queue_size=10)
         self.path_pub = rospy.Publisher("~path", Path, queue_size=1, latch=True)
         self.frontier_pub = rospy.Publisher("~frontiers", MarkerArray, queue_size=1, latch=True)
         self.diagnostics_pub = rospy.Publisher("diagnostics", DiagnosticArray, queue_size=1)
@@ -319,18 +323,28 @@ class NavNode:
         control cycle acts on (SLAM's map -> odom for it went out before the simulator stepped on), else the
         latest."""
         scan = self.latest(self.scans) if self.sync_pub is not None else None
-        at = scan.header.stamp if scan is not None else rospy.Time(0)
-        if scan is not None:  # the scan is in hand; odom -> base_link for it may still be on its way
-            deadline = time.monotonic() + self.sync_tf_wait
-            while (not self.tf_buffer.can_transform(self.map_frame, self.base_frame, at) and
-                   time.monotonic() < deadline and not rospy.is_shutdown()):
-                time.sleep(0.0005)
-        try:
-            t = self.tf_buffer.lookup_transform(self.map_frame, self.base_frame, at, self.tf_wait)
-        except (tf2_ros.LookupException, tf2_ros.ConnectivityException, tf2_ros.ExtrapolationException):
+        t = self.transform_at(self.map_frame, scan.header.stamp if scan is not None else rospy.Time(0))
+        if t is None:
             return None
         self.pose_stamp = t.header.stamp.to_sec()
         return t.transform.translation.x, t.transform.translation.y, yaw_of(t.transform.rotation)
+
+    def transform_at(self, target, stamp):
+        """tf target -> base_link at `stamp` (rospy.Time(0): the latest), or None. In synchronous mode a stamp of a
+        scan in hand is waited for in wall time (~sync_tf_wait: the simulator's odom -> base_link of that stamp
+        may still be on its way, and the clock stands meanwhile), so that every run gets the same transform."""
+        if self.sync_pub is not None and not stamp.is_zero():
+            deadline = time.monotonic() + self.sync_tf_wait
+            while (not self.tf_buffer.can_transform(target, self.base_frame, stamp) and
+                   time.monotonic() < deadline and not rospy.is_shutdown()):
+                time.sleep(0.0005)
+        try:
+            return self.tf_buffer.lookup_transform(target, self.base_frame, stamp, self.tf_wait)
+        except (tf2_ros.LookupException, tf2_ros.ConnectivityException, tf2_ros.ExtrapolationException) as error:
+            if not stamp.is_zero():
+                rospy.logwarn_throttle(5.0, "nav: no %s -> %s at %.3f s: %s", target, self.base_frame,
+                                       stamp.to_sec(), error)
+            return None
 
     def stamped(self, pose):
         msg = PoseStamped()
@@ -404,7 +418,8 @@ class NavNode:
                 v = w = 0.0
         with self.command_lock:
             if not self.halted:
-                cmd.linear.x, cmd.angular.z = v, w
+                cmd.linear.x = quantized(v, self.command_resolution)
+                cmd.angular.z = quantized(w, self.command_resolution)
             self.publish_command(cmd)
 
     def publish_command(self, cmd):
@@ -496,11 +511,7 @@ class NavNode:
         """Laser points seen during the last ~scan_memory of travel, in the current base_link frame (points that
         left the forward field of view still guard the robot's sides), or None while the laser cannot be placed."""
         mount = self.sensor_mount(scan.header.frame_id)
-        try:
-            t = self.tf_buffer.lookup_transform(self.odom_frame, self.base_frame, rospy.Time(0),
-                                                min(self.tf_wait, rospy.Duration(0.1)))
-        except (tf2_ros.LookupException, tf2_ros.ConnectivityException, tf2_ros.ExtrapolationException):
-            t = None
+        t = self.transform_at(self.odom_frame, scan.header.stamp)  # where the robot stood for this scan
         if mount is None:
             return None
         points = scan_points(np.asarray(scan.ranges), scan.angle_min, scan.angle_increment, scan.range_min,

@@ -56,7 +56,7 @@ class SlamNode {
     private_nh_.param("transform_tolerance", transform_tolerance_, 0.1);
     private_nh_.param("tf_timeout", tf_timeout_, 0.2);
     private_nh_.param("lag_warning", lag_warning_, 0.2);
-    private_nh_.param("sync_tf_wait", sync_tf_wait_, 0.5);
+    private_nh_.param("sync_tf_wait", sync_tf_wait_, 3.0);
     // Synchronous simulation (nifti_sim rate 0): ack every scan once it is processed (or skipped).
     bool sync = false;
     ros::param::param<bool>("/sim_sync/enabled", sync, false);
@@ -201,6 +201,10 @@ class SlamNode {
     }
     if (msg.ranges.size() != beam_count_) {
       return "beam count changed from " + std::to_string(beam_count_) + " to " + std::to_string(msg.ranges.size());
+    }
+    if (!last_scan_stamp_.isZero() && msg.header.stamp == last_scan_stamp_) {
+      // The simulator sends a scan again when its ack is late (a loaded machine): the filter took it already.
+      return "the scan stamped " + std::to_string(msg.header.stamp.toSec()) + " again";
     }
     if (!last_scan_stamp_.isZero() && msg.header.stamp < last_scan_stamp_) {
       ROS_WARN("nifti_slam: time went backwards (%.3f -> %.3f s), resetting the filter",

@@ -17,6 +17,15 @@ def _limit(value, low, high):
     return min(max(value, low), high)
 
 
+def quantized(value, resolution):
+    """value rounded to a multiple of resolution (<= 0: unchanged). Velocity commands go out quantized: numpy's
+    vectorized math can differ in the last bit from run to run (its SIMD loops depend on memory alignment),
+    and a closed loop would grow that into a different run; a motor controller's resolution is coarser anyway."""
+    if resolution <= 0 or not math.isfinite(value):
+        return value
+    return round(value / resolution) * resolution
+
+
 class PurePursuit:
     """Pure pursuit controller for a differential-drive robot.
 

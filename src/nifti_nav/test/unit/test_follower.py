@@ -3,7 +3,8 @@ import math
 import numpy as np
 import pytest
 
-from nifti_nav.follower import PurePursuit, back_off_clear, clear_alternative, points_blocked, scan_blocked
+from nifti_nav.follower import (PurePursuit, back_off_clear, clear_alternative, points_blocked, quantized,
+                               scan_blocked)
 
 EPS = 1e-9
 
@@ -168,3 +169,10 @@ def test_back_off_only_when_wedged_and_the_way_back_is_clear():
     behind = np.vstack([corner, [[-0.6, 0.0]]])  # ... and something 0.6 m behind: backing 0.3 m would touch it
     assert not back_off_clear(behind, 0.4)
     assert not back_off_clear(np.zeros((0, 2)), 0.4)
+
+
+def test_commands_quantized_hide_last_bit_noise():
+    a, b = -0.046739832739586026, -0.04673983273958677  # one command of two runs, computed alike
+    assert a != b and quantized(a, 1e-4) == quantized(b, 1e-4)
+    assert abs(quantized(0.123456, 1e-4) - 0.1235) < 1e-12
+    assert quantized(0.3, 0.0) == 0.3 and quantized(0.74, 0.5) == 0.5
