@@ -11,7 +11,8 @@ Service ~learn_instance (nifti_msgs/LearnInstance): learn an instance from a box
 Parameters (defaults): ~car_model (the package's models/car_rear_hog_svm.npz), ~car_threshold (the model's),
 ~rate 2.0 Hz (frames processed at most; the latest frame wins), ~map_frame map, ~tf_timeout 0.3 s,
 ~sync (default /sim_sync/enabled: the simulator's synchronous mode; every frame is taken, by its stamp at most
-~rate, and acked on /sim_sync/ack as consumer `<name>/image`, so that the simulator waits for vision),
+~rate, and acked on /sim_sync/ack as consumer `<name>/image`, so that the simulator waits for vision; the
+transforms of a frame's stamp are waited for up to ~sync_tf_wait 3.0 wall seconds),
 ~seed_threshold 1.0 (disabled; below 1: a car detection this confident, not overlapping a known instance,
 seeds a new fern instance that confirms it later), ~max_instances 4, ~instances_file
 (nifti_vision_instances.npz, relative to ROS_HOME: learnt instances are saved on change and loaded at start;
@@ -63,7 +64,8 @@ class DetectorNode:
         self.sync_pub = None
         if bool(p("~sync", p("/sim_sync/enabled", False))):
             self.sync_pub = rospy.Publisher("/sim_sync/ack", SyncAck, queue_size=200, latch=True)
-            self.tf_timeout = rospy.Duration(0)  # simulated time stands while a frame is owed: never wait on it
+            self.tf_timeout = rospy.Duration(0)  # simulated time stands while a frame is owed: wait in wall time
+        self.sync_tf_wait = float(p("~sync_tf_wait", 3.0))
         self.seed_threshold = float(p("~seed_threshold", 1.0))
         self.max_instances = int(p("~max_instances", 4))
         self.instances_file = p("~instances_file", "nifti_vision_instances.npz")
@@ -139,6 +141,11 @@ class DetectorNode:
                                           product="image"))
 
     def camera_pose(self, header):
+        if self.sync_pub is not None:  # the frame is in hand; the transforms of its stamp may still be on their way
+            deadline = time.monotonic() + self.sync_tf_wait
+            while (not self.tf_buffer.can_transform(self.map_frame, header.frame_id, header.stamp) and
+                   time.monotonic() < deadline and not rospy.is_shutdown()):
+                time.sleep(0.0005)
         t = self.tf_buffer.lookup_transform(self.map_frame, header.frame_id, header.stamp, self.tf_timeout)
         tr, q = t.transform.translation, t.transform.rotation
         return (tr.x, tr.y, tr.z), (q.x, q.y, q.z, q.w)
