@@ -93,19 +93,24 @@ class OperatorScriptNode:
                 except rospy.ROSException:
                     pass
             time.sleep(0.1)
-        waiting_for = None
+        waiting_for, skipped = None, 0
         while not rospy.is_shutdown():
             idle, now = self.idle(), rospy.get_time()
             with self.lock:
                 turn = self.player.next_turn(now, idle)
                 done = turn is None and self.player.done(now, idle)
+                for index in self.player.skipped[skipped:]:
+                    rospy.loginfo("operator script: turn %d (%s) left out: the robot is idle and it did not come",
+                                  index + 1, self.turns[index].trigger)
+                skipped = len(self.player.skipped)
                 if self.player.waiting_for != waiting_for:
                     waiting_for = self.player.waiting_for
                     rospy.loginfo("operator script: waiting for %s", waiting_for)
             if turn is not None:
                 self.send(turn)
             elif done:
-                rospy.loginfo("operator script: done (%d turns sent and answered, the robot idle)", len(self.turns))
+                rospy.loginfo("operator script: done (%d turns sent and answered, %d left out, the robot idle)",
+                              len(self.turns) - skipped, skipped)
                 self.done_pub.publish(Bool(data=True))
                 return
             time.sleep(self.poll_period)

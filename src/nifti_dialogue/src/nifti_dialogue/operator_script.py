@@ -8,7 +8,9 @@ A script is YAML: a list `turns`, each with `say` (what the operator says) and o
 - `when_idle: true`: once the robot is idle (no plan running or queued) after the previous turn was answered.
 
 Optional: `delay: S` (seconds more after the trigger holds), `point: [x, y]` (a click in the map frame),
-`selected: ID` (an object selected in the interface). Turns are played in order: a turn's trigger is looked at
+`selected: ID` (an object selected in the interface), `skip_when_idle: true` (with `at` or `after_report`: the
+turn is left out when the robot falls idle before its trigger holds, as an operator waiting for a car report
+that never comes moves on once the robot has finished). Turns are played in order: a turn's trigger is looked at
 only once the previous turn has been sent and answered. The script is done when its last turn is sent and
 answered and the robot is idle.
 """
@@ -36,6 +38,7 @@ class ScriptTurn:
     delay: float = 0.0
     point: Optional[tuple] = None
     selected: str = ""
+    skip_when_idle: bool = False
 
     @property
     def trigger(self) -> str:
@@ -56,7 +59,7 @@ def _turn(index, entry) -> ScriptTurn:
     where = "turn %d" % (index + 1)
     if not isinstance(entry, dict):
         raise ScriptError("%s: a mapping with `say` and a trigger expected, got %r" % (where, entry))
-    unknown = set(entry) - {"say", "at", "after_report", "when_idle", "delay", "point", "selected"}
+    unknown = set(entry) - {"say", "at", "after_report", "when_idle", "delay", "point", "selected", "skip_when_idle"}
     if unknown:
         raise ScriptError("%s: unknown keys %s" % (where, ", ".join(sorted(map(str, unknown)))))
     say = entry.get("say")
@@ -81,9 +84,13 @@ def _turn(index, entry) -> ScriptTurn:
     selected = entry.get("selected", "")
     if not isinstance(selected, str):
         raise ScriptError("%s: `selected` must be an object id, got %r" % (where, selected))
+    skip = entry.get("skip_when_idle", False)
+    if not isinstance(skip, bool) or (skip and "when_idle" in triggers):
+        raise ScriptError("%s: `skip_when_idle` must be true or false, and goes with `at` or `after_report`, got %r"
+                          % (where, skip))
     return ScriptTurn(say=say.strip(), at=at, after_report=after.strip() if "after_report" in triggers else None,
                       when_idle="when_idle" in triggers, delay=_number(entry.get("delay", 0.0), where + ": `delay`"),
-                      point=point, selected=selected)
+                      point=point, selected=selected, skip_when_idle=skip)
 
 
 def parse_script(text) -> List[ScriptTurn]:
@@ -113,6 +120,7 @@ class ScriptPlayer:
     sent: int = 0
     awaiting_answer: bool = False
     reports: dict = field(default_factory=dict)       # type -> reports so far
+    skipped: list = field(default_factory=list)       # indices of turns left out (skip_when_idle)
     start: Optional[float] = None
     _ready_since: Optional[float] = None   # when the current turn's trigger first held
     _idle_since: Optional[float] = None
@@ -150,6 +158,12 @@ class ScriptPlayer:
         if self.sent >= len(self.turns) or self.awaiting_answer:
             return None
         turn = self.turns[self.sent]
+        while not self._holds(turn, now, idle_now) and turn.skip_when_idle and idle_now:
+            self.skipped.append(self.sent)
+            self.sent += 1
+            if self.sent >= len(self.turns):
+                return None
+            turn = self.turns[self.sent]
         if not self._holds(turn, now, idle_now):
             self._ready_since = None
             return None

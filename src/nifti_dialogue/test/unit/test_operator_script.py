@@ -42,6 +42,24 @@ def test_the_default_script_plays_the_papers_mission():
     assert done == 332.0
 
 
+def test_without_a_car_report_the_default_script_moves_on_once_the_robot_is_done():
+    player = ScriptPlayer(load_script(DEFAULT), idle_settle=2.0)
+    events = {40.0: [("report", "container")], 90.0: [("idle", True)], 300.0: [("idle", True)],
+              350.0: [("idle", True)]}
+    said, done = play(player, events, until=400.0)
+    assert said == [(0.0, "explore the area and tell me what you find"), (92.0, "continue exploring"),
+                    (302.0, "go back to the start")]
+    assert player.skipped == [1] and done == 352.0
+
+
+def test_skip_when_idle_goes_with_at_or_after_report_only():
+    with pytest.raises(ScriptError, match="skip_when_idle"):
+        parse_script("turns:\n- {say: go, when_idle: true, skip_when_idle: true}\n")
+    with pytest.raises(ScriptError, match="skip_when_idle"):
+        parse_script("turns:\n- {say: go, at: 1, skip_when_idle: yes please}\n")
+    assert parse_script("turns:\n- {say: go, at: 5, skip_when_idle: true}\n")[0].skip_when_idle
+
+
 def test_report_triggers_count_reports_of_their_type():
     turns = parse_script("turns:\n- {say: first, after_report: car}\n- {say: second, after_report: car}\n")
     player = ScriptPlayer(turns)
