@@ -386,11 +386,16 @@ class NavNode:
             return
         self.sleep_until(rospy.Time.now() + rospy.Duration(seconds))
 
-    def sleep_until(self, wake):
+    def sleep_until(self, wake, meanwhile=None):
         """Synchronous mode: ack `wake`, then wait for the clock to reach exactly it (rospy's sleep may aim
-        a hair later than the time acked, and the simulator would then wait on us for ever)."""
+        a hair later than the time acked, and the simulator would then wait on us for ever). meanwhile() is
+        called every half second of wall time while the clock has not come."""
         self.ack_until(wake)
+        called = time.monotonic()
         while not rospy.is_shutdown() and rospy.Time.now() < wake:
+            if meanwhile is not None and time.monotonic() - called > 0.5:
+                meanwhile()
+                called = time.monotonic()
             time.sleep(0.0005)
 
     def idle_acks(self):
@@ -699,8 +704,9 @@ class NavNode:
     def claim(self, server, result, taken=None):
         """Take the motion lock, or abort the goal with a reason when another motion runs. In synchronous
         mode the motion then starts at the next control period's boundary on the clock, so that a run repeats
-        whenever the goal arrived within that period; taken() is called before that wait (the explore bench
-        holds the clock until nav has taken its goal in)."""
+        whenever the goal arrived within that period; taken() is called before that wait and every half second
+        during it (the explore bench holds the clock until nav has taken its goal in, and a first feedback can
+        reach a SimpleActionClient before it knows its own goal)."""
         if self.motion_lock.acquire(blocking=False):
             with self.command_lock:
                 self.halted = False
@@ -709,7 +715,7 @@ class NavNode:
                 start = rospy.Time.from_sec((math.floor(rospy.get_time() / period + 1e-6) + 1) * period)
                 if taken is not None:
                     taken()
-                self.sleep_until(start)
+                self.sleep_until(start, meanwhile=taken)
             return True
         result.reason = "another motion is running"
         server.set_aborted(result, result.reason)
