@@ -7,3 +7,4 @@ float32 confidence                # in [0, 1]
 geometry_msgs/Point origin        # camera centre at the image stamp, m
 geometry_msgs/Vector3 direction   # unit vector from the camera centre through the box centre
 sensor_msgs/RegionOfInterest box  # image box, pixels
+string color                      # colour name of the box's pixels (nifti_vision.colors), "" unknown

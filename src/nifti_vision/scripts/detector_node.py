@@ -5,7 +5,8 @@ camera; every detection becomes a bearing ray in the map frame.
 In: omnicam/image_raw (sensor_msgs/Image, rgb8 or bgr8), omnicam/camera_info (equirectangular model, see
 nifti_sim.camera_model), tf map -> camera frame at the image stamp.
 Out: bearing_detections (nifti_msgs/BearingDetectionArray; detector "car_category" for the car detector, which
-sees cars' rear, "online_ferns" with instance_id for learnt instances), ~debug_image (sensor_msgs/Image, boxes).
+sees cars' rear, "online_ferns" with instance_id for learnt instances; each with the colour name of its box,
+nifti_vision.colors), ~debug_image (sensor_msgs/Image, boxes).
 Service ~learn_instance (nifti_msgs/LearnInstance): learn an instance from a box in the latest image.
 
 Parameters (defaults): ~car_model (the package's models/car_rear_hog_svm.npz), ~car_threshold (the model's),
@@ -34,6 +35,7 @@ from nifti_msgs.srv import LearnInstance, LearnInstanceResponse
 from nifti_sim.camera_model import EquirectangularCamera
 from nifti_vision.bearings import box_ray
 from nifti_vision.car_detector import CarDetector
+from nifti_vision.colors import box_color
 from nifti_vision.online_ferns import InstanceDetectorBank, box_iou
 
 CAR_DETECTOR = "car_category"
@@ -173,21 +175,21 @@ class DetectorNode:
         out = BearingDetectionArray()
         out.header.stamp, out.header.frame_id = msg.header.stamp, self.map_frame
         for det in cars:
-            out.detections.append(self.bearing(camera, (det.x, det.y, det.w, det.h), det.score, "car",
+            out.detections.append(self.bearing(camera, rgb, (det.x, det.y, det.w, det.h), det.score, "car",
                                                CAR_DETECTOR, "", position, rotation, msg.header))
         for instance_id, found in instances.items():
             for box, confidence in found:
-                out.detections.append(self.bearing(camera, box, confidence, labels[instance_id], FERN_DETECTOR,
-                                                   instance_id, position, rotation, msg.header))
+                out.detections.append(self.bearing(camera, rgb, box, confidence, labels[instance_id],
+                                                   FERN_DETECTOR, instance_id, position, rotation, msg.header))
         self.seed_instances(rgb, cars, instances)
         self.pub.publish(out)
         if self.debug and self.debug_pub.get_num_connections():
             self.debug_pub.publish(self.debug_image(rgb, out, msg.header))
 
-    def bearing(self, camera, box, confidence, label, detector, instance_id, position, rotation, header):
+    def bearing(self, camera, rgb, box, confidence, label, detector, instance_id, position, rotation, header):
         origin, direction = box_ray(camera, box, position, rotation)
         det = BearingDetection(label=label, detector=detector, instance_id=instance_id,
-                               confidence=float(np.clip(confidence, 0.0, 1.0)))
+                               confidence=float(np.clip(confidence, 0.0, 1.0)), color=box_color(rgb, box))
         det.header.stamp, det.header.frame_id = header.stamp, self.map_frame
         det.origin.x, det.origin.y, det.origin.z = origin
         det.direction.x, det.direction.y, det.direction.z = direction

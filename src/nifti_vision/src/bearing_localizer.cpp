@@ -148,6 +148,7 @@ LocalizedObject finish(const Rays& r, const std::vector<std::size_t>& set, const
     ang2 += ang * ang;
     const Detection& det = dets[r.input[i]];
     conf += det.confidence;
+    if (!det.color.empty()) ++obj.color_votes[det.color];
     if (o.ground_plane) heights.push_back(dets[r.input[i]].origin.z() + r.tan_elevation[i] * t);
     const double hx = v.x(), hy = v.y();
     if (det.side != Side::kUnknown && hx * hx + hy * hy > 1e-18) {
@@ -425,6 +426,7 @@ std::vector<std::string> ObjectMap::update(const std::vector<LocalizedObject>& e
       obj.yaw_known = e.yaw_known;
       obj.yaw = e.yaw;
       obj.updates = 1;
+      obj.color_votes = e.color_votes;
       objects_.push_back(obj);
       ids.push_back(obj.id);
       continue;
@@ -442,9 +444,22 @@ std::vector<std::string> ObjectMap::update(const std::vector<LocalizedObject>& e
     }
     match->support += e.support.size();
     ++match->updates;
+    for (const auto& vote : e.color_votes) match->color_votes[vote.first] += vote.second;
     ids.push_back(match->id);
   }
   return ids;
+}
+
+std::string votedColor(const std::map<std::string, std::size_t>& votes) {
+  std::string best;
+  std::size_t most = 0;
+  for (const auto& vote : votes) {  // ascending names: the first of a tie stays
+    if (vote.second > most) {
+      best = vote.first;
+      most = vote.second;
+    }
+  }
+  return best;
 }
 
 Eigen::Vector3d faceToCentre(const LocalizedObject& object, double length, double width) {

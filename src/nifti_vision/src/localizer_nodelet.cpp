@@ -1,5 +1,6 @@
 // Nodelet nifti_vision/LocalizerNodelet: `bearing_detections` (nifti_msgs/BearingDetectionArray) in;
-// `localized_objects` (nifti_msgs/LocalizedObjectArray, latched) and `localized_objects/markers`
+// `localized_objects` (nifti_msgs/LocalizedObjectArray, latched; attributes yaw_known and, when the detections
+// named one, color: the colour most of them saw) and `localized_objects/markers`
 // (visualization_msgs/MarkerArray, latched: a box per object sized by label, and its id as text) out.
 // Detections are buffered; the greedy RANSAC localizer runs on the buffer at ~rate, or as soon as
 // ~run_every new detections arrived. Detections of accepted objects are consumed, the others stay (the
@@ -204,6 +205,7 @@ class LocalizerNodelet : public nodelet::Nodelet {
       out.direction = Eigen::Vector3d(d.x, d.y, d.z) / norm;
       out.label = det.label;
       out.confidence = det.confidence;
+      out.color = det.color;
       const auto side = detector_sides_.find(det.detector);
       if (side != detector_sides_.end()) out.side = side->second;
       buffer_.push_back(out);
@@ -297,6 +299,12 @@ class LocalizerNodelet : public nodelet::Nodelet {
       kv.key = "yaw_known";
       kv.value = obj.yaw_known ? "true" : "false";
       msg.attributes.push_back(kv);
+      const std::string color = obj.color();
+      if (!color.empty()) {
+        kv.key = "color";
+        kv.value = color;
+        msg.attributes.push_back(kv);
+      }
       array.objects.push_back(msg);
 
       visualization_msgs::Marker box;

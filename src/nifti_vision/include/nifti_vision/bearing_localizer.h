@@ -77,6 +77,7 @@ struct Detection {
   std::string label;                                     // object class: detections of one label only mix
   double confidence = 1.0;                               // in [0, 1]
   Side side = Side::kUnknown;                            // side of the object the detection saw
+  std::string color;                                     // colour name of the image box, "" unknown
 };
 
 struct LocalizerOptions {
@@ -110,7 +111,11 @@ struct LocalizedObject {
   double yaw = 0.0;           // rad, facing direction when yaw_known
   Side seen_side = Side::kUnknown;  // the side most sided detections saw (when yaw_known)
   double rms_angle = 0.0;     // rad, rms angle between the support rays and the directions to the position
+  std::map<std::string, std::size_t> color_votes;  // colour name -> support detections that saw it
 };
+
+// The colour most votes name ("" without votes; a tie goes to the name first in alphabetical order).
+std::string votedColor(const std::map<std::string, std::size_t>& votes);
 
 // The rays of a sided detection meet on the face it saw, not at the object's centre: the centre of a box of
 // `length` x `width` (along its facing axis, across it) seen on `seen_side`. Unchanged when the yaw is unknown.
@@ -183,11 +188,13 @@ struct MapObject {
   bool yaw_known = false;
   double yaw = 0.0;
   int updates = 0;  // estimates merged into it (1 when created)
+  std::map<std::string, std::size_t> color_votes;  // summed over the merged estimates
+  std::string color() const { return votedColor(color_votes); }
 };
 
 // Association: an estimate updates the nearest object of its label within association_distance (3D), else
 // it becomes a new object. Update: support-weighted means (position, confidence; yaw as a circular mean of
-// the known yaws), support summed, covariance of the weighted mean of two independent estimates,
+// the known yaws), support and colour votes summed, covariance of the weighted mean of two independent estimates,
 // C = (n1^2 C1 + n2^2 C2) / (n1 + n2)^2.
 class ObjectMap {
  public:

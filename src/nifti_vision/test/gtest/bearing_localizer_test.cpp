@@ -206,6 +206,38 @@ TEST(BearingLocalizer, LabelsNeverMix) {
   }
 }
 
+TEST(BearingLocalizer, ColourVotesOfTheSupportAndOfMergedEstimates) {
+  // 12 rays through one point: 7 saw red, 3 grey (a shaded red), 2 none.
+  std::vector<Detection> dets;
+  const Eigen::Vector3d p(10.0, 5.0, 0.75);
+  for (int k = 0; k < 12; ++k) {
+    Detection d;
+    d.origin = Eigen::Vector3d(2.0 * k - 5.0, 0.0, 0.8);
+    d.direction = (p - d.origin).normalized();
+    d.label = "car";
+    d.color = k < 7 ? "red" : k < 10 ? "grey" : "";
+    dets.push_back(d);
+  }
+  LocalizerOptions opt;
+  opt.min_detections = 10;
+  const auto r = BearingLocalizer(opt).localize(dets);
+  ASSERT_EQ(r.objects.size(), 1u);
+  EXPECT_EQ(r.objects[0].color_votes.at("red"), 7u);
+  EXPECT_EQ(r.objects[0].color_votes.at("grey"), 3u);
+  EXPECT_EQ(nifti_vision::votedColor(r.objects[0].color_votes), "red");
+  // A later estimate of the same car that saw grey 9 times turns the object's colour grey (9 + 3 > 7).
+  ObjectMap map(2.0);
+  map.update(r.objects);
+  EXPECT_EQ(map.objects()[0].color(), "red");
+  auto later = r.objects[0];
+  later.color_votes = {{"grey", 9}};
+  map.update({later});
+  ASSERT_EQ(map.objects().size(), 1u);
+  EXPECT_EQ(map.objects()[0].color(), "grey");
+  EXPECT_EQ(nifti_vision::votedColor({}), "");
+  EXPECT_EQ(nifti_vision::votedColor({{"blue", 2}, {"red", 2}}), "blue");
+}
+
 TEST(BearingLocalizer, DegenerateInputGivesNoObject) {
   const BearingLocalizer loc;
   EXPECT_TRUE(loc.localize({}).objects.empty());
