@@ -2,7 +2,7 @@
 """rostest (evaluation node): sim + SLAM + vision in tunnel_accident. While a scripted drive passes behind the
 first crashed cars, every car whose rear the robot saw (within ~max_view_range, facing the camera within 60
 degrees, in line of sight, in at least ~min_views camera frames) must be localized within 0.5 m of the truth,
-and every localized object must lie near a true object of its label (no phantom). Ground truth comes from
+with its true colour, and every localized object must lie near a true object of its label (no phantom). Ground truth comes from
 the world file and /ground_truth/odom: evaluation only."""
 import math
 import unittest
@@ -65,6 +65,8 @@ class VisionCheck(unittest.TestCase):
             return start[0] + c * p.x - s * p.y, start[1] + s * p.x + c * p.y
 
         found = [(o.id, o.label, to_world(o.pose.position)) for o in latest.get("objects", [])]
+        colours = {o.id: next((kv.value for kv in o.attributes if kv.key == "color"), "")
+                   for o in latest.get("objects", [])}
         rospy.loginfo("vision_check: rear views %s; localized %s", views,
                       [(i, label, "%.2f,%.2f" % xy) for i, label, xy in found])
         seen = [obj for obj in world.objects if views.get(obj.id, 0) >= min_views]
@@ -73,6 +75,9 @@ class VisionCheck(unittest.TestCase):
             errors = [math.hypot(xy[0] - obj.x, xy[1] - obj.y) for _, label, xy in found if label == "car"]
             self.assertTrue(errors and min(errors) < 0.5, "%s (seen %d times) not localized within 0.5 m: "
                             "nearest car estimate %s m" % (obj.id, views[obj.id], min(errors) if errors else None))
+            estimate = [i for i, label, xy in found if label == "car" and math.hypot(xy[0] - obj.x, xy[1] - obj.y) < 0.5]
+            self.assertEqual(colours.get(estimate[0]), obj.color, "%s is %s, localized as %r" % (
+                obj.id, obj.color, colours.get(estimate[0])))
         for object_id, label, xy in found:
             nearest = min((math.hypot(xy[0] - o.x, xy[1] - o.y) for o in world.objects if o.object_class == label),
                           default=math.inf)
