@@ -224,6 +224,7 @@ class SlamNode {
     }
     std::lock_guard<std::mutex> lock(transform_mutex_);
     have_transform_ = false;
+    last_tf_stamp_ = ros::Time();
     last_map_publish_ = ros::Time();
   }
 
@@ -231,12 +232,14 @@ class SlamNode {
     sendMapToOdom(ros::Time::now() + ros::Duration(transform_tolerance_));
   }
 
-  // Whether a transform went out (none before the filter's first estimate).
+  // Whether a transform went out: none before the filter's first estimate, and none stamped at or before the
+  // last one (a timer on simulated time may fire twice at one clock value: tf2 warns TF_REPEATED_DATA).
   bool sendMapToOdom(const ros::Time& stamp) {
     geometry_msgs::TransformStamped t;
     {
       std::lock_guard<std::mutex> lock(transform_mutex_);
-      if (!have_transform_) return false;
+      if (!have_transform_ || stamp <= last_tf_stamp_) return false;
+      last_tf_stamp_ = stamp;
       t.transform.translation.x = map_to_odom_.x;
       t.transform.translation.y = map_to_odom_.y;
       t.transform.rotation = yawQuaternion(map_to_odom_.yaw);
@@ -353,6 +356,7 @@ class SlamNode {
   size_t odometry_jumps_ = 0;
   double map_update_interval_, transform_period_, transform_tolerance_, tf_timeout_, lag_warning_, sync_tf_wait_;
   ros::Time last_scan_stamp_, last_map_publish_;
+  ros::Time last_tf_stamp_;  // guarded by transform_mutex_
   std::mutex transform_mutex_;  // guards map_to_odom_ and have_transform_ for the tf thread
   Pose2D map_to_odom_;
   bool have_transform_ = false;

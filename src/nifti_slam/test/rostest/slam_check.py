@@ -1,6 +1,7 @@
 #!/usr/bin/env python3
 """rostest (evaluation node): while the scripted drive runs, tf map->base_link stays within 0.3 m of the
-true pose relative to the start, and /map marks the driven path as known free space."""
+true pose relative to the start, /map marks the driven path as known free space, and SLAM sends each
+map -> odom stamp once (a repeated stamp makes tf2 warn TF_REPEATED_DATA in every listener)."""
 import math
 import unittest
 
@@ -8,6 +9,7 @@ import rospy
 import rostest
 import tf2_ros
 from nav_msgs.msg import OccupancyGrid, Odometry
+from tf2_msgs.msg import TFMessage
 
 
 def yaw_of(q):
@@ -33,6 +35,13 @@ class SlamCheck(unittest.TestCase):
 
         rospy.Subscriber("/ground_truth/odom", Odometry, on_truth)
         rospy.Subscriber("/odom", Odometry, on_odom)
+        map_odom_stamps = []
+
+        def on_tf(m):
+            map_odom_stamps.extend(t.header.stamp for t in m.transforms
+                                   if t.header.frame_id == "map" and t.child_frame_id == "odom")
+
+        rospy.Subscriber("/tf", TFMessage, on_tf, queue_size=1000)
         buffer = tf2_ros.Buffer()
         tf2_ros.TransformListener(buffer)
         while "pose" not in latest and not rospy.is_shutdown():
@@ -60,6 +69,11 @@ class SlamCheck(unittest.TestCase):
         self.assertLess(max(errors), 0.3, "max pose error %.3f m" % max(errors))
         self.assertLess(math.hypot(odom[0] - goal[0], odom[1] - goal[1]), 0.5, "drive did not finish")
         self.assertGreater(math.hypot(*driven[-1]), 10.0, "the robot hardly moved")
+        stamps = list(map_odom_stamps)
+        repeated = sum(1 for a, b in zip(stamps, stamps[1:]) if b <= a)
+        self.assertGreater(len(stamps), 50)
+        self.assertEqual(repeated, 0, "%d of %d map -> odom transforms repeat or precede the stamp before them"
+                         % (repeated, len(stamps)))
 
         grid = rospy.wait_for_message("/map", OccupancyGrid, timeout=30)
         info = grid.info
