@@ -63,10 +63,11 @@ def match_objects(found: Sequence[FoundObject], truth: Sequence[TrueObject], rad
 
 
 def coverage_series(samples, reachable_m2):
-    """[(t, fraction of the reachable free area known)] from [(t, known free m^2)]."""
+    """[(t, fraction of the reachable free area known)] from [(t, known free m^2)], at most 1 (the SLAM map's
+    free cells spill a little beyond the world's: 1.001 in container_yard)."""
     if reachable_m2 <= 0:
         raise ValueError("reachable area must be > 0, got %r" % reachable_m2)
-    return [(float(t), float(a) / reachable_m2) for t, a in samples]
+    return [(float(t), min(1.0, float(a) / reachable_m2)) for t, a in samples]
 
 
 def time_to_fraction(series, fraction):

@@ -33,6 +33,7 @@ def test_world_poses_move_into_the_start_frame():
 def test_coverage_path_and_trajectory_error():
     series = coverage_series([(0, 10.0), (5, 96.0), (9, 99.0)], 100.0)
     assert series[-1] == (9.0, 0.99) and time_to_fraction(series, 0.95) == 5.0 and time_to_fraction(series, 1) is None
+    assert coverage_series([(3, 100.4)], 100.0) == [(3.0, 1.0)]
     with pytest.raises(ValueError):
         coverage_series([], 0.0)
     assert path_length([(0, 0, 0), (1, 1, 0), (2, 2, 0), (3, 30, 0), (4, 31, 0)]) == pytest.approx(3.0)  # no jump
