@@ -39,8 +39,9 @@ metre of path, turn and offset; one seeing less than the minimum gain is not vis
 nifti_nav.frontiers.FrontierScoring), ~unreachable_retry 120 s (explore: a frontier without a path may be
 tried again after this),
 ~command_resolution 1e-4 (m/s and rad/s: commands go out rounded to it, so that floating-point noise of the
-last bit does not make two runs differ), ~max_input_age 0.5 s (a command that would move the robot is sent only while the latest scan and the pose
-from tf are younger than this; otherwise zero, with the reason in the log),
+last bit does not make two runs differ), ~max_input_age 0.5 s (a command that would move the robot is sent
+only while the latest scan and the pose from tf are younger than this; otherwise zero, with the reason in the
+log),
 ~sync (default: /sim_sync/enabled, set by sim.launch at rate 0): take part in the simulator's synchronous
 mode, acking on /sim_sync/ack the simulated time up to which the simulator may step without a new command,
 and each map, scan and SLAM map -> odom transform it has taken in (as consumers `<name>/map`, `<name>/scan`,
