@@ -9,6 +9,7 @@ audio_dir that peaks within 1 dB of full scale."""
 import json
 import math
 import os
+import re
 import subprocess
 import threading
 import unittest
@@ -165,7 +166,9 @@ class DialogueCheck(unittest.TestCase):
                 return None
             with open(path) as f:
                 entries = [json.loads(line) for line in f if line.strip()]
-            return next((e for e in entries if e["kind"] == "report" and e["text"].startswith("I found a car")), None)
+            # "I found a car ..." or, with the colour the detector named, "I found a red car ..."
+            return next((e for e in entries if e["kind"] == "report" and re.match(r"I found an? (\w+ )?car\b",
+                                                                                e["text"])), None)
         report = self.wait(car_report, 30, "no spoken report about a car in %s" % self.audio_dir)
         wav = os.path.join(self.audio_dir, report["wav"])
         rospy.loginfo("dialogue_check: report %r in %s", report["text"], wav)
