@@ -41,6 +41,18 @@ Eigen::Vector3d bearing(double az, double el) {
   return Eigen::Vector3d(std::cos(el) * std::cos(az), std::cos(el) * std::sin(az), std::sin(el));
 }
 
+// n noiseless rays through p from cameras (0.8 m high) 2 m apart along y = 0, from x = -5; labelled "car".
+std::vector<Detection> raysThrough(const Eigen::Vector3d& p, int n) {
+  std::vector<Detection> dets(static_cast<std::size_t>(n));
+  for (int k = 0; k < n; ++k) {
+    Detection& d = dets[static_cast<std::size_t>(k)];
+    d.origin = Eigen::Vector3d(2.0 * k - 5.0, 0.0, 0.8);
+    d.direction = (p - d.origin).normalized();
+    d.label = "car";
+  }
+  return dets;
+}
+
 // Cameras (0.8 m high) every `step` m along y = 10 from x = -5 to 35; every camera within 3..20 m of an
 // object sees it, with `noise` rad on azimuth and elevation; then outliers (random azimuth, elevation
 // within +-0.2 rad, random camera, random label of the scene) until they are `outliers` of the total.
@@ -185,15 +197,9 @@ TEST(BearingLocalizer, PresampledScoringMatchesFullScoring) {
 
 TEST(BearingLocalizer, LabelsNeverMix) {
   // 8 car and 8 container rays through one point: 16 would make an object, neither label alone does.
-  std::vector<Detection> dets;
   const Eigen::Vector3d p(10.0, 5.0, 0.75);
-  for (int k = 0; k < 16; ++k) {
-    Detection d;
-    d.origin = Eigen::Vector3d(2.0 * k - 5.0, 0.0, 0.8);
-    d.direction = (p - d.origin).normalized();
-    d.label = k % 2 ? "car" : "container";
-    dets.push_back(d);
-  }
+  std::vector<Detection> dets = raysThrough(p, 16);
+  for (std::size_t k = 0; k < dets.size(); ++k) dets[k].label = k % 2 ? "car" : "container";
   LocalizerOptions opt;
   opt.min_detections = 10;
   EXPECT_TRUE(BearingLocalizer(opt).localize(dets).objects.empty());
@@ -207,17 +213,9 @@ TEST(BearingLocalizer, LabelsNeverMix) {
 }
 
 TEST(BearingLocalizer, ColourVotesOfTheSupportAndOfMergedEstimates) {
-  // 12 rays through one point: 7 saw red, 3 grey (a shaded red), 2 none.
-  std::vector<Detection> dets;
-  const Eigen::Vector3d p(10.0, 5.0, 0.75);
-  for (int k = 0; k < 12; ++k) {
-    Detection d;
-    d.origin = Eigen::Vector3d(2.0 * k - 5.0, 0.0, 0.8);
-    d.direction = (p - d.origin).normalized();
-    d.label = "car";
-    d.color = k < 7 ? "red" : k < 10 ? "grey" : "";
-    dets.push_back(d);
-  }
+  // 12 car rays through one point: 7 saw red, 3 grey (a shaded red), 2 none.
+  std::vector<Detection> dets = raysThrough(Eigen::Vector3d(10.0, 5.0, 0.75), 12);
+  for (std::size_t k = 0; k < dets.size(); ++k) dets[k].color = k < 7 ? "red" : k < 10 ? "grey" : "";
   LocalizerOptions opt;
   opt.min_detections = 10;
   const auto r = BearingLocalizer(opt).localize(dets);
